@@ -73,6 +73,20 @@ impl<'a> TickContext<'a> {
         self.blackboard
     }
 
+    /// Says why the node being ticked fails, as an `info` event (target
+    /// `tightpack_bt::failure`) with the node path, tick and world time: `tightpack run -v`
+    /// prints it. The node still writes its `reason` port and returns Failure itself; this is
+    /// the log line a person reads to follow the tree's failure edges.
+    pub fn explain_failure(&self, reason: &str, detail: &str) {
+        tracing::info!(
+            target: "tightpack_bt::failure",
+            node = %self.node_path(),
+            tick = self.tick,
+            t = self.now.as_secs_f64(),
+            "{reason}: {detail}"
+        );
+    }
+
     /// The blackboard scope of the node being ticked.
     pub fn scope(&self) -> ScopeId {
         self.nodes

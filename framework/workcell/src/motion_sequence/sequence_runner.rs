@@ -261,6 +261,7 @@ impl MotionSequence {
             SequenceStatus::Running => Ok(tightpack_bt::Status::Running),
             SequenceStatus::Done => Ok(tightpack_bt::Status::Success),
             SequenceStatus::Failed(failure) => {
+                ctx.explain_failure(failure.kind.name(), &failure.to_string());
                 reason.set(ctx, failure.kind.name().to_string())?;
                 detail.set(ctx, failure.to_string())?;
                 Ok(tightpack_bt::Status::Failure)

@@ -221,8 +221,10 @@ pub fn fail(
     kind: &str,
     message: impl ToString,
 ) -> Result<Status, NodeError> {
+    let message = message.to_string();
+    ctx.explain_failure(kind, &message);
     reason.set(ctx, kind.to_string())?;
-    detail.set(ctx, message.to_string())?;
+    detail.set(ctx, message)?;
     Ok(Status::Failure)
 }
 

@@ -17,7 +17,9 @@ pub fn fail(
     reason: &Output<String>,
     message: impl ToString,
 ) -> Result<Status, NodeError> {
-    reason.set(ctx, message.to_string())?;
+    let message = message.to_string();
+    ctx.explain_failure("sensing", &message);
+    reason.set(ctx, message)?;
     Ok(Status::Failure)
 }
 

@@ -177,8 +177,10 @@ impl Topple {
         kind: &str,
         message: impl ToString,
     ) -> Result<Status, NodeError> {
+        let message = message.to_string();
+        ctx.explain_failure(kind, &message);
         self.reason.set(ctx, kind.to_string())?;
-        self.detail.set(ctx, message.to_string())?;
+        self.detail.set(ctx, message)?;
         Ok(Status::Failure)
     }
 }
