@@ -12,19 +12,28 @@ trees:
         # red edge "no object exposes the target face": this branch fails, the variant's
         # toppling branch takes over.
         - ScriptCondition: { name: top_face_fits, code: "needs_topple == false" }
-        - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
-        # red edge "pick failed" (no seal, object lost on the lift): try the pick again; after
-        # the last attempt the failure goes back to Sensing.
-        - RetryUntilSuccessful:
-            name: pick_retries
-            num_attempts: 2
-            child:
-              Pick:
-                pick_point: "{pick_point}"
-                object: "{object}"
-                object_from_tool: "{object_from_tool}"
-                reason: "{reason}"
-                detail: "{detail}"
+        - Fallback:
+            children:
+              - Sequence:
+                  children:
+                    - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
+                    # red edge "pick failed" (no seal, object lost on the lift): try the pick
+                    # again; after the last attempt the failure goes back to Sensing.
+                    - RetryUntilSuccessful:
+                        name: pick_retries
+                        num_attempts: 2
+                        child:
+                          Pick:
+                            pick_point: "{pick_point}"
+                            object: "{object}"
+                            object_from_tool: "{object_from_tool}"
+                            reason: "{reason}"
+                            detail: "{detail}"
+              # ... and Sensing passes this object over next time: the unchanged pile would
+              # offer it again (unreachable, no seal, a blocked descent fail the same way twice).
+              - ForceFailure:
+                  child:
+                    ExcludeObject: { object: "{object}", excluded: "{excluded}" }
   CheckGrasp:
     CheckGraspFace:
       mode: "{@perception}"

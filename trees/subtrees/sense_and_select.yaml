@@ -4,6 +4,8 @@
 # estimate each one's 6D pose (or, with `--perception oracle`, read the simulator's true poses
 # perturbed by `--noise`), order them by descending mean Z and choose the first whose top face
 # allows the target placement by a top-down pick; if none does, the highest, to be toppled.
+# Objects on the `excluded` list (a pick or topple of them failed in this attempt, see
+# `ExcludeObject` in pick_with_retries.yaml and topple.yaml) are passed over.
 #
 # Reads the entries the simulated workcell seeds: `perception`, `noise`, `seed` (root), and
 # `model`, `face` (the target's; a demo with several targets remaps them per SubTree).
@@ -32,6 +34,7 @@ trees:
             objects: "{objects}"
             model: "{model}"
             face: "{face}"
+            excluded: "{excluded}"
             object: "{object}"
             needs_topple: "{needs_topple}"
             reason: "{reason}"

@@ -8,13 +8,21 @@ trees:
   ToppleChosen:
     Sequence:
       children:
-        - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
-        - Pick:
-            pick_point: "{pick_point}"
-            object: "{object}"
-            object_from_tool: "{object_from_tool}"
-            reason: "{reason}"
-            detail: "{detail}"
+        - Fallback:
+            children:
+              - Sequence:
+                  children:
+                    - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
+                    - Pick:
+                        pick_point: "{pick_point}"
+                        object: "{object}"
+                        object_from_tool: "{object_from_tool}"
+                        reason: "{reason}"
+                        detail: "{detail}"
+              # red edge "pick failed": Sensing passes this object over next time.
+              - ForceFailure:
+                  child:
+                    ExcludeObject: { object: "{object}", excluded: "{excluded}" }
         - SubTree: { tree: ToppleHeld, _autoremap: true }
   # red edge "picked by the wrong face" (the post-pick check): the object is on the cup already.
   ToppleHeld:
@@ -33,4 +41,4 @@ trees:
   # higher than a drop at a target so that it clears the pile; the simulated workcell seeds
   # the source bin's pose.
   DropHeld:
-    DropAbove: { target: "{@source_bin_pose}", clearance: 0.05, reason: "{reason}", detail: "{detail}" }
+    DropAbove: { target: "{@source_bin_pose}", clearance: 0.12, reason: "{reason}", detail: "{detail}" }

@@ -64,7 +64,7 @@ pub use instance_segmenter::{InstanceSegment, InstanceSegmenter};
 pub use merged_segment_split::MergedSegmentSplit;
 pub use noisy_oracle::NoisyOracle;
 pub use object_selection::{
-    Selection, SelectionCase, allows_top_down_pick, neighbour_points, order_by_height,
+    Selection, SelectionCase, Exclusions, allows_top_down_pick, neighbour_points, order_by_height,
     select_object, select_object_where,
 };
 pub use object_sensing::{ObjectSensing, SensedObjects, add_up_face_points};
@@ -85,6 +85,8 @@ use tightpack_bt::Registry;
 pub fn register(registry: &mut Registry) {
     registry.register_sync_action::<nodes::SenseObjects>();
     registry.register_sync_action::<nodes::SelectObject>();
+    registry.register_sync_action::<nodes::ExcludeObject>();
+    registry.register_sync_action::<nodes::ClearExclusions>();
     registry.register_sync_action::<nodes::ComputePickPoint>();
     registry.register_sync_action::<nodes::CheckGraspFace>();
     registry.register_sync_action::<nodes::SenseTopFaces>();

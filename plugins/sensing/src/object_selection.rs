@@ -19,6 +19,35 @@ use tightpack_workcell::{CuboidModel, FaceAxis, ObjectEstimate};
 
 use crate::PickPointSearch;
 
+/// Objects the tree has given up on for now: the centres of objects whose pick or topple
+/// failed (unreachable, no seal, blocked descent). On a real workcell as in a deterministic
+/// simulation, sensing the unchanged pile again chooses the same object and fails the same
+/// way; a bin-picking system keeps such a list so that the next attempt tries the next object.
+/// An object counts as excluded while its sensed centre lies within `radius` of an entry (it
+/// may shift a little when a neighbour is taken away).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Exclusions {
+    /// The centres of the excluded objects, base frame, metres.
+    pub centres: Vec<Point3<f64>>,
+}
+
+impl Exclusions {
+    /// How close a sensed centre must be to an entry to count as the same object, metres.
+    pub const DEFAULT_RADIUS: f64 = 0.02;
+
+    /// Whether `estimate` is one of the excluded objects.
+    pub fn excludes(&self, estimate: &ObjectEstimate, radius: f64) -> bool {
+        let centre = Point3::from(estimate.base_from_object.translation.vector);
+        self.centres.iter().any(|c| (c - centre).norm() <= radius)
+    }
+
+    /// Adds `estimate`'s centre.
+    pub fn exclude(&mut self, estimate: &ObjectEstimate) {
+        self.centres
+            .push(Point3::from(estimate.base_from_object.translation.vector));
+    }
+}
+
 /// Why the chosen object was chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SelectionCase {

@@ -55,6 +55,19 @@ impl<T: Clone + Send + Sync + 'static> Input<T> {
         }
     }
 
+    /// The value of a port whose entry may not have been written yet (a list a node appends
+    /// to, first read before anything was added): `None` when the port is unset or its entry
+    /// holds no value; otherwise as [`Input::get`].
+    pub fn get_if_written(&self, ctx: &TickContext<'_>) -> Result<Option<T>, NodeError> {
+        match &self.source {
+            InputSource::Entry(slot) if matches!(ctx.blackboard().value(*slot), Value::Empty) => {
+                Ok(None)
+            }
+            InputSource::Unset => Ok(None),
+            _ => self.get(ctx).map(Some),
+        }
+    }
+
     /// Calls `f` with a reference to the port's value, without cloning it. Strings in an
     /// entry are not parsed here (use [`Input::get`] for that).
     pub fn with<R>(&self, ctx: &TickContext<'_>, f: impl FnOnce(&T) -> R) -> Result<R, NodeError> {

@@ -4,6 +4,7 @@
 
 mod check_grasp_face;
 mod compute_pick_point;
+mod exclude_object;
 #[cfg(test)]
 mod node_tests;
 mod port_types;
@@ -14,6 +15,7 @@ mod workcell_access;
 
 pub use check_grasp_face::CheckGraspFace;
 pub use compute_pick_point::ComputePickPoint;
+pub use exclude_object::{ClearExclusions, ExcludeObject};
 pub use port_types::{SensingMode, parse_face_axis, parse_mode};
 pub use select_object::SelectObject;
 pub use sense_objects::SenseObjects;

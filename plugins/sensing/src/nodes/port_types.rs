@@ -4,6 +4,8 @@
 use tightpack_bt::PortType;
 use tightpack_workcell::{FaceAxis, ObjectEstimate, PickPoint, TopFaceSegment};
 
+use crate::Exclusions;
+
 /// `Vec<ObjectEstimate>`: the objects one sensing saw.
 pub fn objects_type() -> PortType {
     PortType::opaque::<Vec<ObjectEstimate>>("Vec<ObjectEstimate>")
@@ -12,6 +14,11 @@ pub fn objects_type() -> PortType {
 /// `ObjectEstimate`: one object.
 pub fn object_type() -> PortType {
     PortType::opaque::<ObjectEstimate>("ObjectEstimate")
+}
+
+/// `Exclusions`: the objects selection passes over.
+pub fn exclusions_type() -> PortType {
+    PortType::opaque::<Exclusions>("Exclusions")
 }
 
 /// `PickPoint`: where the cup goes.

@@ -6,9 +6,13 @@ use tightpack_bt::{
 };
 use tightpack_workcell::{FaceAxis, ObjectEstimate};
 
-use super::port_types::{check_face_axis, object_type, objects_type, parse_face_axis};
+use super::port_types::{
+    check_face_axis, exclusions_type, object_type, objects_type, parse_face_axis,
+};
 use super::workcell_access::{fail, workcell};
-use crate::{SelectionCase, allows_top_down_pick, neighbour_points, select_object_where};
+use crate::{
+    Exclusions, SelectionCase, allows_top_down_pick, neighbour_points, select_object_where,
+};
 
 /// Chooses the object to pick, as the paper's baseline does: by descending mean Z, the first
 /// whose up face allows the target placement by a top-down pick; if none, the highest, to be
@@ -19,9 +23,12 @@ use crate::{SelectionCase, allows_top_down_pick, neighbour_points, select_object
 /// suction spec) of vertical, and a pick point on it ([`allows_top_down_pick`]). Objects that
 /// fail it are passed over; the object to topple is the highest one that passes.
 ///
+/// Objects listed in `excluded` ([`Exclusions`], written by `ExcludeObject` on a failure edge)
+/// are passed over too, for picking and for toppling alike.
+///
 /// - **Success**: `object` is the chosen estimate; `case` is `pick` or `topple` and
 ///   `needs_topple` the same as a bool.
-/// - **Failure**: no estimate of the model; `reason` says so.
+/// - **Failure**: no estimate of the model, or every one is excluded; `reason` says so.
 ///
 /// ```yaml
 /// - SelectObject: { objects: "{objects}", object: "{object}", needs_topple: "{topple}" }
@@ -30,6 +37,7 @@ pub struct SelectObject {
     objects: Input<Vec<ObjectEstimate>>,
     model: Input<String>,
     face: Input<FaceAxis>,
+    excluded: Input<Exclusions>,
     object: Output<ObjectEstimate>,
     case: Output<String>,
     needs_topple: Output<bool>,
@@ -56,6 +64,9 @@ impl NodeSpec for SelectObject {
             .description(
                 "the face class the objects must rest on, `x`, `y` or `z` (default: the target's)",
             ),
+            Port::new("excluded", PortDirection::In, exclusions_type())
+                .optional()
+                .description("objects to pass over (an entry `ExcludeObject` appends to)"),
             Port::new("object", PortDirection::Out, object_type())
                 .optional()
                 .description("the chosen object"),
@@ -70,6 +81,7 @@ impl NodeSpec for SelectObject {
             objects: ports.input_opaque("objects")?,
             model: ports.input("model")?,
             face: ports.input_with("face", parse_face_axis)?,
+            excluded: ports.input_opaque("excluded")?,
             object: ports.output("object")?,
             case: ports.output("case")?,
             needs_topple: ports.output("needs_topple")?,
@@ -80,7 +92,13 @@ impl NodeSpec for SelectObject {
 
 impl SyncAction for SelectObject {
     fn tick(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
-        let objects = self.objects.get(ctx)?;
+        let sensed = self.objects.get(ctx)?;
+        let excluded = self.excluded.get_if_written(ctx)?.unwrap_or_default();
+        let objects: Vec<ObjectEstimate> = sensed
+            .iter()
+            .filter(|o| !excluded.excludes(o, Exclusions::DEFAULT_RADIUS))
+            .cloned()
+            .collect();
         let target = workcell(ctx)
             .ok()
             .and_then(|w| w.scene.targets.first().cloned());
@@ -109,10 +127,20 @@ impl SyncAction for SelectObject {
         let scene = workcell(ctx).ok().map(|w| w.scene.clone());
         let top_down_pickable = |o: &ObjectEstimate| match scene.as_ref() {
             Some(scene) => scene.model(&o.model).is_some_and(|m| {
-                allows_top_down_pick(o, m, &scene.suction, &neighbour_points(o, &objects))
+                allows_top_down_pick(o, m, &scene.suction, &neighbour_points(o, &sensed))
             }),
             None => true,
         };
+        if objects.is_empty() && !sensed.is_empty() {
+            return fail(
+                ctx,
+                &self.reason,
+                format!(
+                    "all {} sensed objects are excluded after failed attempts",
+                    sensed.len()
+                ),
+            );
+        }
         let Some(selection) = select_object_where(&objects, &model, face, top_down_pickable) else {
             return fail(
                 ctx,
