@@ -24,6 +24,9 @@ trees:
               child:
                 Sequence:
                   children:
+                    # The arm out of the camera's view: after the push or the last correction
+                    # it hides the packed objects.
+                    - MoveHome: { reason: "{reason}", detail: "{detail}" }
                     - SenseTopFaces: { bin: "{target_bin}", segments: "{segments}", reason: "{reason}" }
                     - FineCorrection:
                         segments: "{segments}"

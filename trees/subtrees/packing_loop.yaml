@@ -4,6 +4,7 @@
 # Placement → Packing).
 #
 # - Success: `NextTarget` finds every target filled by a sensed object within ε (`full`).
+# - Failure: every unfilled target is occupied by an object not within ε of it (`blocked`).
 # - Failure: `PackOne` failed three times in a row for one target (nothing left to try: the
 #   source bin is empty, no object can be picked, the slot cannot be reached).
 #
@@ -23,30 +24,45 @@ trees:
                 child:
                   Sequence:
                     children:
+                      # After a release or a correction the arm hangs over the target bin
+                      # and hides the packed objects (its own points would be segmented as
+                      # objects): clear the camera's view first.
+                      - MoveHome: { reason: "{reason}", detail: "{detail}" }
                       - Fallback:
                           children:
                             - IfThenElse:
                                 children:
-                                  - SenseObjects:
-                                      name: sense_target_bin
-                                      bin: "{target_bin}"
-                                      models: "{model}"
-                                      mode: "{@perception}"
-                                      noise: "{@noise}"
-                                      seed: "{@seed}"
-                                      objects: "{placed_objects}"
-                                  - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", target: "{target}" }
-                                  - NextTarget: { bin: "{target_bin}", objects: "{@no_objects}", target: "{target}" }
-                            # Every target filled: leave the loop as a success.
+                                  # The bin's cloud shows what stands on each target even where
+                                  # segmentation merges touching objects; the objects give Eq. 1.
+                                  - Sequence:
+                                      children:
+                                        - CaptureBinCloud: { bin: "{target_bin}", cloud: "{target_bin_cloud}", reason: "{reason}", detail: "{detail}" }
+                                        - SenseObjects:
+                                            name: sense_target_bin
+                                            bin: "{target_bin}"
+                                            models: "{model}"
+                                            mode: "{@perception}"
+                                            noise: "{@noise}"
+                                            seed: "{@seed}"
+                                            objects: "{placed_objects}"
+                                  - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", cloud: "{target_bin_cloud}", target: "{target}", reason: "{next_target}" }
+                                  - NextTarget: { bin: "{target_bin}", objects: "{@no_objects}", target: "{target}", reason: "{next_target}" }
+                            # No target left: every one filled (`full`, a success), or every
+                            # unfilled one occupied by a misplaced object (`blocked`, a failure).
                             - ForceFailure:
                                 child:
-                                  Script: { code: "all_placed = true" }
+                                  Script: { code: "all_placed = next_target == 'full'" }
                       # red edge "object lost in transfer or placement" (or any failure of
                       # the object's pipeline): start over from Sensing for the same target;
                       # three failures in a row end the episode.
+                      # Each attempt starts with no object excluded: the pile has changed
+                      # since the objects given up on were tried (see `ExcludeObject`).
                       - RetryUntilSuccessful:
                           name: object_attempts
                           num_attempts: 3
                           child:
-                            SubTree: { tree: PackOne, _autoremap: true }
+                            Sequence:
+                              children:
+                                - ClearExclusions: { excluded: "{excluded}" }
+                                - SubTree: { tree: PackOne, _autoremap: true }
         - ScriptCondition: { name: all_targets_filled, code: "all_placed" }

@@ -277,6 +277,133 @@ impl Arrangement {
             .map(|i| (i, self.targets[i]))
     }
 
+    /// Whether something stands on target `index` although no object fills it: at least
+    /// `min_points` of `points` (the sensed objects' points, base frame) lie inside its
+    /// footprint shrunk by `inset` on every side, more than `lift` above its bottom face. A
+    /// misplaced neighbour, or an object whose estimate is too far off for Eq. 1 (two touching
+    /// objects seen as one), blocks a placement there: the push would land on it.
+    pub fn is_occupied(
+        &self,
+        index: usize,
+        points: &[Point3<f64>],
+        inset: f64,
+        lift: f64,
+        min_points: usize,
+    ) -> bool {
+        let Some(target) = self.targets.get(index) else {
+            return false;
+        };
+        let object_from_base = target.inverse();
+        let h = self.model.half_extents();
+        // The target's up axis may be any of ±x, ±y, ±z of the model: the footprint is over
+        // the two horizontal axes, the height is measured along the base frame's z.
+        let up_in_object = object_from_base.rotation * Vector3::z();
+        let bottom = target.translation.vector.z - up_in_object.abs().dot(&h);
+        let inside = points
+            .iter()
+            .filter(|p| p.z >= bottom + lift)
+            .map(|p| object_from_base * p)
+            .filter(|p| {
+                (0..3).all(|k| up_in_object[k].abs() > 0.5 || p[k].abs() <= h[k] - inset)
+            })
+            .count();
+        inside >= min_points
+    }
+
+    /// Whether the sensed points show target `index` filled though no object estimate is
+    /// within ε of it (two touching objects segmented as one, an estimate thrown off by a
+    /// partly hidden face): the target's top face, its footprint shrunk by `inset` on every
+    /// side, is covered by points at its height (within `height_tolerance`) in at least
+    /// `min_fraction` of the `cell`-sized squares, overall and in each border strip one cell
+    /// wide. An object displaced by more than `inset` + `cell` along a side leaves a border
+    /// strip bare, so this accepts objects off the target by about `inset` + `cell` at most.
+    pub fn is_covered(
+        &self,
+        index: usize,
+        points: &[Point3<f64>],
+        inset: f64,
+        height_tolerance: f64,
+        cell: f64,
+        min_fraction: f64,
+    ) -> bool {
+        let Some(target) = self.targets.get(index) else {
+            return false;
+        };
+        let object_from_base = target.inverse();
+        let h = self.model.half_extents();
+        let up_in_object = object_from_base.rotation * Vector3::z();
+        let top = target.translation.vector.z + up_in_object.abs().dot(&h);
+        let axes: Vec<usize> = (0..3).filter(|&k| up_in_object[k].abs() <= 0.5).collect();
+        let [a, b] = [axes.first().copied(), axes.get(1).copied()];
+        let (Some(a), Some(b)) = (a, b) else {
+            return false;
+        };
+        let (half_a, half_b) = (h[a] - inset, h[b] - inset);
+        if half_a <= 0.0 || half_b <= 0.0 || cell <= 0.0 {
+            return false;
+        }
+        let (na, nb) = (
+            (2.0 * half_a / cell).ceil() as usize,
+            (2.0 * half_b / cell).ceil() as usize,
+        );
+        // Squares of at most `cell`, fitted to divide the footprint evenly (no sliver strip).
+        let (cell_a, cell_b) = (2.0 * half_a / na as f64, 2.0 * half_b / nb as f64);
+        let mut covered = vec![false; na * nb];
+        for p in points.iter().filter(|p| (p.z - top).abs() <= height_tolerance) {
+            let q = object_from_base * p;
+            let (u, v) = (q[a] + half_a, q[b] + half_b);
+            if u < 0.0 || v < 0.0 || u >= 2.0 * half_a || v >= 2.0 * half_b {
+                continue;
+            }
+            let (i, j) = (
+                ((u / cell_a) as usize).min(na - 1),
+                ((v / cell_b) as usize).min(nb - 1),
+            );
+            covered[i * nb + j] = true;
+        }
+        let fraction = |cells: &mut dyn Iterator<Item = usize>| {
+            let (mut seen, mut all) = (0usize, 0usize);
+            for c in cells {
+                all += 1;
+                seen += usize::from(covered[c]);
+            }
+            seen as f64 >= min_fraction * all as f64
+        };
+        // The whole footprint, and each of its four border strips on its own: a shifted
+        // object bares one strip, which the whole-footprint fraction alone would forgive.
+        fraction(&mut (0..na * nb))
+            && fraction(&mut (0..nb))
+            && fraction(&mut ((na - 1) * nb..na * nb))
+            && fraction(&mut (0..na).map(|i| i * nb))
+            && fraction(&mut (0..na).map(|i| i * nb + nb - 1))
+    }
+
+    /// The first target in fill order that is neither filled (Eq. 1, or `seen_filled`: see
+    /// [`Arrangement::is_covered`]) nor occupied ([`Arrangement::is_occupied`] with
+    /// `occupied`), with its index; `Err(blocked)` lists
+    /// the unfilled targets when every one of them is occupied, `Ok(None)` means all are filled.
+    pub fn next_open(
+        &self,
+        adi: &Adi,
+        objects: &[Pose],
+        epsilon: f64,
+        seen_filled: impl Fn(usize) -> bool,
+        occupied: impl Fn(usize) -> bool,
+    ) -> Result<Option<(usize, Pose)>, Vec<usize>> {
+        let unfilled: Vec<usize> = self
+            .unfilled(adi, objects, epsilon)
+            .into_iter()
+            .filter(|&i| !seen_filled(i))
+            .collect();
+        if unfilled.is_empty() {
+            return Ok(None);
+        }
+        match unfilled.iter().copied().find(|&i| !occupied(i)) {
+            Some(i) => Ok(Some((i, self.targets[i]))),
+            None => Err(unfilled),
+        }
+    }
+
     /// The target boxes in the bin frame as `(centre, half_extents)`, axis-aligned with the bin:
     /// together they are the ideal target volume of the volumetric error.
     pub fn target_boxes_in_bin(&self) -> Vec<(Point3<f64>, Vector3<f64>)> {
@@ -358,5 +485,51 @@ mod tests {
         assert_eq!(compact_sub_grid(3, 3, 4, [0.06, 0.09]), (2, 2));
         assert_eq!(compact_sub_grid(3, 3, 9, [0.06, 0.09]), (3, 3));
         assert_eq!(compact_sub_grid(4, 1, 3, [0.1, 0.1]), (3, 1));
+    }
+
+    /// A target with an object's top-face points on it is occupied; its neighbour, whose
+    /// footprint those points do not reach past the inset, is not; floor points never count.
+    #[test]
+    fn points_standing_on_a_target_occupy_it() {
+        let scene = crate::scene::Scene::default_embedded();
+        let goal = Arrangement::for_target(&scene, &scene.targets[0]).expect("the 3 x 3 goal");
+        let h = goal.model.half_extents();
+        let target = goal.targets[0];
+        // A 2 mm grid over the top face of an object resting exactly on target 0 (on its z
+        // face, as the default goal wants), and over the floor under it.
+        let mut top = Vec::new();
+        let mut floor = Vec::new();
+        for i in -22..=22 {
+            for j in -14..=14 {
+                let (x, y) = (i as f64 * 0.002, j as f64 * 0.002);
+                // The model's z is vertical here (up or down): offset along the base's z.
+                let on_plane = target * Point3::new(x, y, 0.0);
+                top.push(on_plane + Vector3::z() * h.z);
+                floor.push(on_plane - Vector3::z() * h.z);
+            }
+        }
+        assert!(goal.is_occupied(0, &top, 0.012, 0.008, 50));
+        // The same with the target turned upside down (the -z face up is the same face class).
+        let flipped = Arrangement {
+            targets: goal
+                .targets
+                .iter()
+                .map(|t| t * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+                .collect(),
+            ..goal.clone()
+        };
+        assert!(flipped.is_occupied(0, &top, 0.012, 0.008, 50));
+        assert!(!flipped.is_occupied(0, &floor, 0.012, 0.008, 50));
+        assert!(!goal.is_occupied(1, &top, 0.012, 0.008, 50));
+        assert!(!goal.is_occupied(0, &floor, 0.012, 0.008, 50));
+        // The top face covers its own target, not the neighbour's, and the floor covers none.
+        assert!(goal.is_covered(0, &top, 0.002, 0.005, 0.005, 0.9));
+        assert!(!goal.is_covered(1, &top, 0.002, 0.005, 0.005, 0.9));
+        assert!(!goal.is_covered(0, &floor, 0.002, 0.005, 0.005, 0.9));
+        // The same object 1 cm along its length leaves a border strip bare (NextTarget's
+        // settings for ε = 1 cm: inset ε/√2 less a 5 mm square).
+        let along = target.rotation * Vector3::x() * 0.01;
+        let shifted: Vec<Point3<f64>> = top.iter().map(|p| p + along).collect();
+        assert!(!goal.is_covered(0, &shifted, 0.002, 0.005, 0.005, 0.9));
     }
 }

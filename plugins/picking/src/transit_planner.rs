@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use tightpack_workcell::Pose;
 use tightpack_workcell::robot::{
-    ArmCollisionChecker, IkOptions, IkTarget, Obstacle, RobotModel, TransitCache, TransitOptions,
+    ArmCollisionChecker, CartesianPathOptions, IkOptions, IkTarget, Obstacle, RobotModel, TransitCache, TransitOptions,
 };
 use tightpack_workcell::scene::Scene;
 
@@ -37,6 +37,19 @@ impl TransitPlanner {
             cache: Arc::new(Mutex::new(TransitCache::new())),
             options: TransitOptions::default(),
         }
+    }
+
+    /// Whether the straight tool line from the configuration `start` to `goal` passes the
+    /// robot model's checks (reach, singularities, joint continuity; not obstacles), as the
+    /// arm would check it before moving.
+    pub fn cartesian_line_ok(&self, start: &[f64], goal: &Pose) -> bool {
+        let options = CartesianPathOptions {
+            // Planned slowly, as the arm plans: the velocity check is the arm's timing.
+            tool_speed: 0.01,
+            tool_angular_speed: 0.01,
+            ..CartesianPathOptions::default()
+        };
+        self.robot.cartesian_path(start, goal, &options).is_ok()
     }
 
     /// The joint path (after `start`) that brings the tool to `goal`: IK near `start`, then a

@@ -165,10 +165,11 @@ impl RobotModel {
                     // sample was already poorly conditioned, that is the reason to report.
                     let previous_manipulability = manipulability_of(&self.jacobian(previous)?);
                     if previous_manipulability < 2.0 * options.min_manipulability {
+                        // The bound it failed is the stall bound (twice the threshold).
                         return Err(PathError::Singularity {
                             at,
                             manipulability: previous_manipulability,
-                            threshold: options.min_manipulability,
+                            threshold: 2.0 * options.min_manipulability,
                         });
                     }
                     return Err(PathError::Unreachable {

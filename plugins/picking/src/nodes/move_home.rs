@@ -12,8 +12,9 @@ use super::workcell_access::{robot_model, tool_pose, workcell};
 use crate::{StepSpeeds, TransitPlanner};
 
 /// Moves the arm to the scene's home configuration: straight up to `clearance` above the
-/// highest bin rim when the tool is lower, then a planned joint-space move (the transit planner
-/// around the bins). Sensing needs it: after a failed pick, a drop back into the pile or a
+/// highest bin rim when the tool is lower (less high when the robot model finds that line
+/// singular or out of reach), then a planned joint-space move (the transit planner around the
+/// bins). Sensing needs it: after a failed pick, a drop back into the pile or a
 /// topple the arm hangs over the source bin and hides the pile from the camera above it, and
 /// after a release it hides the packed bin; sensing again from there sees the same occluded
 /// frame every time.
@@ -99,18 +100,29 @@ impl StatefulAction for MoveHome {
             transit: workcell.scene.robot.cartesian_speed,
             ..StepSpeeds::default()
         };
-        let low = tool_pose(workcell)?.translation.vector.z < clear_height;
+        let tool = tool_pose(workcell)?;
         let mut steps = Vec::new();
-        if low {
-            steps.push(MotionStep::move_from_tool(
-                "clear",
-                speeds.transit,
-                move |tool| {
+        if tool.translation.vector.z < clear_height {
+            // Straight up to the clear height; near the edge of the reach that line can run
+            // into a wrist or elbow singularity, so lower heights are tried (down to the rim,
+            // then a short lift off whatever the tool rests on), and with none the joint-space
+            // move starts from where the tool is.
+            let z = tool.translation.vector.z;
+            let rise = [clear_height, rim + 0.5 * (clear_height - rim), rim + 0.01, z + 0.03]
+                .into_iter()
+                .filter(|&up| up > z)
+                .find(|&up| {
+                    let mut lifted = tool;
+                    lifted.translation.vector.z = up;
+                    planner.cartesian_line_ok(&joints, &lifted)
+                });
+            if let Some(z) = rise {
+                steps.push(MotionStep::move_from_tool("clear", speeds.transit, move |tool| {
                     let mut up = *tool;
-                    up.translation.vector.z = clear_height;
+                    up.translation.vector.z = z;
                     vec![up]
-                },
-            ));
+                }));
+            }
         }
         steps.push(MotionStep::move_joints(
             "home",
