@@ -37,6 +37,10 @@ pub struct AdaptivePushParams {
     pub floor_tolerance: f64,
     /// Height of the column above the box that must be clear too, metres.
     pub clear_above: f64,
+    /// With `ε` shrunk to nothing, points reaching at most this far into the unexpanded box
+    /// are accepted (a neighbour placed a millimetre or two over its line, depth noise on its
+    /// edge): the push nudges such a neighbour aside, and fine correction squares it up.
+    pub max_overlap: f64,
 }
 
 impl AdaptivePushParams {
@@ -66,6 +70,7 @@ impl Default for AdaptivePushParams {
             max_push: 0.1,
             floor_tolerance: 0.003,
             clear_above: 0.05,
+            max_overlap: 0.003,
         }
     }
 }
@@ -178,6 +183,9 @@ pub fn adaptive_push(
         }
         if stalled >= params.stall_iterations && !colliding.is_empty() {
             if epsilon <= 1e-4 {
+                if bbox.penetration(&colliding) <= params.max_overlap {
+                    break;
+                }
                 return Err(PushError::NoRoom {
                     colliding: colliding.len(),
                 });
@@ -415,6 +423,23 @@ mod tests {
         let params = AdaptivePushParams::paper(model.size.z, 0.0125);
         let err = adaptive_push(&cloud, &target, &model, &params).expect_err("no room");
         assert!(matches!(err, PushError::NoRoom { .. }), "{err}");
+    }
+
+    /// Neighbours 2 mm over the target's lines on all four sides: no expansion fits, but the
+    /// overlap is within `max_overlap`, so the plan pushes straight down onto the target (the
+    /// push nudges them) instead of giving up; 5 mm over is still no room (above).
+    #[test]
+    fn neighbours_a_little_over_the_line_are_pushed_aside() {
+        let model = soap();
+        let (bin, target) = four_around_centre(0.002);
+        let cloud = bin.cloud(&model);
+        let params = AdaptivePushParams::paper(model.size.z, 0.0125);
+        let plan = adaptive_push(&cloud, &target, &model, &params).expect("a shallow overlap");
+        assert_eq!(plan.epsilon, 0.0);
+        assert!(plan.distance() < 0.005, "|d| = {}", plan.distance());
+        let bbox = PushBox::new(&model, &plan.pre_push, 0.0, params.floor_tolerance, 0.0);
+        let depth = bbox.penetration(&bbox.intersect(&cloud));
+        assert!(depth > 0.0 && depth <= params.max_overlap, "depth {depth}");
     }
 
     /// The corner cell 2 (+x −y) of a bin with 4.5 mm between the grid and the walls, its −x
