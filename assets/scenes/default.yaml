@@ -33,9 +33,12 @@ suction:
 
 bins:
   - name: source
-    # 9 bars make about two loose layers on a 24 x 30 cm floor.
+    # 9 bars cover half of a 24 x 40 cm floor, in places two layers deep: room to topple a
+    # bar beside the pile. (A 24 x 30 cm floor, 67 % covered, left no free patch for
+    # Algorithm 1 in most piles that needed one: V1 toppled up to 26 times per episode.)
+    # 24 cm along the radius keeps the floor inside the top-down reach band.
     pose: {position: [0.4763, -0.275, 0.005], yaw: -30 deg}
-    inner_size: [0.24, 0.30, 0.12]
+    inner_size: [0.24, 0.40, 0.12]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target
