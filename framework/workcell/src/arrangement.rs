@@ -303,9 +303,7 @@ impl Arrangement {
             .iter()
             .filter(|p| p.z >= bottom + lift)
             .map(|p| object_from_base * p)
-            .filter(|p| {
-                (0..3).all(|k| up_in_object[k].abs() > 0.5 || p[k].abs() <= h[k] - inset)
-            })
+            .filter(|p| (0..3).all(|k| up_in_object[k].abs() > 0.5 || p[k].abs() <= h[k] - inset))
             .count();
         inside >= min_points
     }
@@ -349,7 +347,10 @@ impl Arrangement {
         // Squares of at most `cell`, fitted to divide the footprint evenly (no sliver strip).
         let (cell_a, cell_b) = (2.0 * half_a / na as f64, 2.0 * half_b / nb as f64);
         let mut covered = vec![false; na * nb];
-        for p in points.iter().filter(|p| (p.z - top).abs() <= height_tolerance) {
+        for p in points
+            .iter()
+            .filter(|p| (p.z - top).abs() <= height_tolerance)
+        {
             let q = object_from_base * p;
             let (u, v) = (q[a] + half_a, q[b] + half_b);
             if u < 0.0 || v < 0.0 || u >= 2.0 * half_a || v >= 2.0 * half_b {
@@ -514,7 +515,9 @@ mod tests {
             targets: goal
                 .targets
                 .iter()
-                .map(|t| t * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+                .map(|t| {
+                    t * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+                })
                 .collect(),
             ..goal.clone()
         };

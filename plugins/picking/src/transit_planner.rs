@@ -7,7 +7,8 @@ use std::sync::{Arc, Mutex};
 
 use tightpack_workcell::Pose;
 use tightpack_workcell::robot::{
-    ArmCollisionChecker, CartesianPathOptions, IkOptions, IkTarget, Obstacle, RobotModel, TransitCache, TransitOptions,
+    ArmCollisionChecker, CartesianPathOptions, IkOptions, IkTarget, Obstacle, RobotModel,
+    TransitCache, TransitOptions,
 };
 use tightpack_workcell::scene::Scene;
 

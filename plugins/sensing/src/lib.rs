@@ -64,7 +64,7 @@ pub use instance_segmenter::{InstanceSegment, InstanceSegmenter};
 pub use merged_segment_split::MergedSegmentSplit;
 pub use noisy_oracle::NoisyOracle;
 pub use object_selection::{
-    Selection, SelectionCase, Exclusions, allows_top_down_pick, neighbour_points, order_by_height,
+    Exclusions, Selection, SelectionCase, allows_top_down_pick, neighbour_points, order_by_height,
     select_object, select_object_where,
 };
 pub use object_sensing::{ObjectSensing, SensedObjects, add_up_face_points};

@@ -108,20 +108,29 @@ impl StatefulAction for MoveHome {
             // then a short lift off whatever the tool rests on), and with none the joint-space
             // move starts from where the tool is.
             let z = tool.translation.vector.z;
-            let rise = [clear_height, rim + 0.5 * (clear_height - rim), rim + 0.01, z + 0.03]
-                .into_iter()
-                .filter(|&up| up > z)
-                .find(|&up| {
-                    let mut lifted = tool;
-                    lifted.translation.vector.z = up;
-                    planner.cartesian_line_ok(&joints, &lifted)
-                });
+            let rise = [
+                clear_height,
+                rim + 0.5 * (clear_height - rim),
+                rim + 0.01,
+                z + 0.03,
+            ]
+            .into_iter()
+            .filter(|&up| up > z)
+            .find(|&up| {
+                let mut lifted = tool;
+                lifted.translation.vector.z = up;
+                planner.cartesian_line_ok(&joints, &lifted)
+            });
             if let Some(z) = rise {
-                steps.push(MotionStep::move_from_tool("clear", speeds.transit, move |tool| {
-                    let mut up = *tool;
-                    up.translation.vector.z = z;
-                    vec![up]
-                }));
+                steps.push(MotionStep::move_from_tool(
+                    "clear",
+                    speeds.transit,
+                    move |tool| {
+                        let mut up = *tool;
+                        up.translation.vector.z = z;
+                        vec![up]
+                    },
+                ));
             }
         }
         steps.push(MotionStep::move_joints(

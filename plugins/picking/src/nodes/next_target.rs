@@ -136,14 +136,16 @@ impl SyncAction for NextTarget {
                     &Adi::new(&arrangement.model),
                     &poses,
                     epsilon,
-                    |i| arrangement.is_covered(
-                        i,
-                        &points,
-                        epsilon / std::f64::consts::SQRT_2 - COVERED_CELL,
-                        COVERED_HEIGHT_TOLERANCE,
-                        COVERED_CELL,
-                        COVERED_FRACTION,
-                    ),
+                    |i| {
+                        arrangement.is_covered(
+                            i,
+                            &points,
+                            epsilon / std::f64::consts::SQRT_2 - COVERED_CELL,
+                            COVERED_HEIGHT_TOLERANCE,
+                            COVERED_CELL,
+                            COVERED_FRACTION,
+                        )
+                    },
                     |i| {
                         arrangement.is_occupied(
                             i,
