@@ -10,11 +10,16 @@
 //! side), and the walk starts again from the raised target.
 //! As long as the true object stays within the expanded box, lowering it to the pre-push pose
 //! touches nothing (the paper's robustness argument: `ε` must exceed the pose error).
+//!
+//! Two additions for a tight grid, where targets touch and the outer cells have a few
+//! millimetres to the wall: when the walk ends with less than `min_epsilon` of margin, fails,
+//! or slides farther than `search_radius`, [`search_pre_push`] looks for the nearest free
+//! pose on 1 mm rings (a band narrower than one step |u|), keeping at least the walk's margin.
 
 use tightpack_workcell::nalgebra::{Point3, Translation3, Vector2, Vector3};
 use tightpack_workcell::{CuboidModel, Pose};
 
-use crate::{PushBox, PushError, raise};
+use crate::{PrePushSearch, PushBox, PushError, raise, search_pre_push};
 
 /// Settings of [`adaptive_push`], with the paper's values as defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,16 +36,19 @@ pub struct AdaptivePushParams {
     pub shrink: f64,
     /// Steps without fewer points in the box that make a local minimum.
     pub stall_iterations: usize,
-    /// Longest allowed push `|d|`, metres.
+    /// Longest allowed push `|d|`, metres (5 cm: a longer push drags the object across the bin
+    /// and tore it off the cup in V1 episodes; the walk then shrinks `ε` and starts again).
     pub max_push: f64,
     /// Points this close above the box bottom are ignored, metres.
     pub floor_tolerance: f64,
     /// Height of the column above the box that must be clear too, metres.
     pub clear_above: f64,
-    /// With `ε` shrunk to nothing, points reaching at most this far into the unexpanded box
-    /// are accepted (a neighbour placed a millimetre or two over its line, depth noise on its
-    /// edge): the push nudges such a neighbour aside, and fine correction squares it up.
-    pub max_overlap: f64,
+    /// When the walk ends with less margin than this, farther than `search_radius` from the
+    /// target, or fails, the pre-push pose is searched for on rings around the raised target
+    /// ([`search_pre_push`]), metres.
+    pub min_epsilon: f64,
+    /// Radius of that search, metres.
+    pub search_radius: f64,
 }
 
 impl AdaptivePushParams {
@@ -67,10 +75,11 @@ impl Default for AdaptivePushParams {
             max_iterations: 200,
             shrink: 0.8,
             stall_iterations: 4,
-            max_push: 0.1,
+            max_push: 0.05,
             floor_tolerance: 0.003,
             clear_above: 0.05,
-            max_overlap: 0.003,
+            min_epsilon: 0.002,
+            search_radius: 0.03,
         }
     }
 }
@@ -106,6 +115,59 @@ pub fn adaptive_push(
     params: &AdaptivePushParams,
 ) -> Result<PushPlan, PushError> {
     check(params)?;
+    let walked = walk(cloud, target, model, params);
+    let walked_epsilon = walked.as_ref().ok().map(|plan| plan.epsilon);
+    if walked.as_ref().is_ok_and(|plan| {
+        plan.epsilon >= params.min_epsilon && plan.distance() <= params.search_radius
+    }) {
+        return walked;
+    }
+    // The walk failed, left less than `min_epsilon` of margin (a band narrower than |u|), or
+    // slid far along a free side (a long push drags the object across the bin and can tear it
+    // off the cup): search near the target for the largest expansion that fits, from the
+    // asked ε down to `min_epsilon`. Its plan replaces the walk's only with at least the
+    // walk's margin, so a nearer pre-push pose never costs robustness to pose error.
+    let raised = raise(target, params.h);
+    // The expansions to try, largest first: the asked ε halved down to the least acceptable
+    // one, which is the walk's own when that was at least `min_epsilon`.
+    let least = match walked_epsilon {
+        Some(w) if w >= params.min_epsilon => w,
+        _ => params.min_epsilon.min(params.epsilon),
+    };
+    let mut epsilons = Vec::new();
+    let mut e = params.epsilon;
+    while e > least {
+        epsilons.push(e);
+        e *= 0.5;
+    }
+    epsilons.push(least);
+    let search = PrePushSearch {
+        radius: params.search_radius,
+        spacing: 0.001,
+        floor_tolerance: params.floor_tolerance,
+        clear_above: params.clear_above,
+    };
+    match search_pre_push(cloud, &raised, model, &epsilons, &search) {
+        Some((pre_push, epsilon)) => Ok(PushPlan {
+            pre_push,
+            push: raised.translation.vector - pre_push.translation.vector,
+            push_end: raised,
+            epsilon,
+            iterations: walked
+                .as_ref()
+                .map_or(params.max_iterations, |p| p.iterations),
+        }),
+        None => walked,
+    }
+}
+
+/// The paper's loop (Algorithm 2, lines 1-9).
+fn walk(
+    cloud: &[Point3<f64>],
+    target: &Pose,
+    model: &CuboidModel,
+    params: &AdaptivePushParams,
+) -> Result<PushPlan, PushError> {
     // Line 1: p_pre ← Raise(p̂, h).
     let raised = raise(target, params.h);
     let mut pre = raised;
@@ -183,9 +245,6 @@ pub fn adaptive_push(
         }
         if stalled >= params.stall_iterations && !colliding.is_empty() {
             if epsilon <= 1e-4 {
-                if bbox.penetration(&colliding) <= params.max_overlap {
-                    break;
-                }
                 return Err(PushError::NoRoom {
                     colliding: colliding.len(),
                 });
@@ -425,23 +484,6 @@ mod tests {
         assert!(matches!(err, PushError::NoRoom { .. }), "{err}");
     }
 
-    /// Neighbours 2 mm over the target's lines on all four sides: no expansion fits, but the
-    /// overlap is within `max_overlap`, so the plan pushes straight down onto the target (the
-    /// push nudges them) instead of giving up; 5 mm over is still no room (above).
-    #[test]
-    fn neighbours_a_little_over_the_line_are_pushed_aside() {
-        let model = soap();
-        let (bin, target) = four_around_centre(0.002);
-        let cloud = bin.cloud(&model);
-        let params = AdaptivePushParams::paper(model.size.z, 0.0125);
-        let plan = adaptive_push(&cloud, &target, &model, &params).expect("a shallow overlap");
-        assert_eq!(plan.epsilon, 0.0);
-        assert!(plan.distance() < 0.005, "|d| = {}", plan.distance());
-        let bbox = PushBox::new(&model, &plan.pre_push, 0.0, params.floor_tolerance, 0.0);
-        let depth = bbox.penetration(&bbox.intersect(&cloud));
-        assert!(depth > 0.0 && depth <= params.max_overlap, "depth {depth}");
-    }
-
     /// The corner cell 2 (+x −y) of a bin with 4.5 mm between the grid and the walls, its −x
     /// neighbour (cell 1) touching it: there is 4.5 mm of room in x, less than ε.
     #[test]
@@ -468,6 +510,9 @@ mod tests {
         );
         assert!(bbox.is_free(&cloud));
         assert!(plan.epsilon < params.epsilon, "ε = {}", plan.epsilon);
+        // At least `min_epsilon` of margin is left beside the touching neighbour and the wall
+        // (the walk, or the ring search when the walk's steps jump across the band).
+        assert!(plan.epsilon >= params.min_epsilon, "ε = {}", plan.epsilon);
         assert!(
             plan.distance() <= params.max_push,
             "|d| = {}",

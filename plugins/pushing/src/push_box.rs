@@ -98,23 +98,6 @@ impl PushBox {
         cloud.iter().filter(|p| self.contains(p)).copied().collect()
     }
 
-    /// How deep the deepest of `points` reaches into the box's footprint: its distance to the
-    /// nearest side face, metres (0 for none). A neighbour's edge a millimetre over the line is
-    /// shallow; an object standing in the footprint is deep.
-    pub fn penetration(&self, points: &[Point3<f64>]) -> f64 {
-        points
-            .iter()
-            .map(|p| {
-                let q = self.base_from_object.inverse_transform_point(p);
-                (0..3)
-                    .filter(|&i| i != self.vertical)
-                    .map(|i| self.half_extents[i] - q[i].abs())
-                    .fold(f64::INFINITY, f64::min)
-                    .max(0.0)
-            })
-            .fold(0.0, f64::max)
-    }
-
     /// `true` when no point of `cloud` is in the box.
     pub fn is_free(&self, cloud: &[Point3<f64>]) -> bool {
         !cloud.iter().any(|p| self.contains(p))
