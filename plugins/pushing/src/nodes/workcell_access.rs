@@ -186,17 +186,34 @@ pub fn without_held(
 /// Algorithm 2's obstacle set `X` for a push into `bin`: the `captured` cloud without the held
 /// object's column (the object at `held` on the cup, see [`without_held`]), plus the bin's
 /// inner wall faces from the scene ([`bin_wall_points`]): a capture with the arm over the bin
-/// does not show the walls beside the target, and they are obstacles all the same.
+/// does not show the walls beside the target, and they are obstacles all the same. Where the
+/// walls are, the scene's faces replace what the camera saw: the camera's points on a wall
+/// face scatter a few millimetres into the bin (depth noise on a surface seen at a grazing
+/// angle), which in a tight grid's few millimetres of room reads as an obstacle that is not
+/// there.
 pub fn push_obstacles(
     captured: Vec<Point3<f64>>,
     model: &CuboidModel,
     held: &Pose,
     bin: &Bin,
 ) -> Vec<Point3<f64>> {
-    let mut obstacles = without_held(captured, model, held, 0.01);
+    let bin_from_base = bin.base_from_bin.inverse();
+    let half = bin.inner_size / 2.0;
+    let off_the_walls = captured
+        .into_iter()
+        .filter(|p| {
+            let q = bin_from_base * p;
+            q.x.abs() < half.x - WALL_BAND && q.y.abs() < half.y - WALL_BAND
+        })
+        .collect();
+    let mut obstacles = without_held(off_the_walls, model, held, 0.01);
     obstacles.extend(bin_wall_points(bin, WALL_POINT_SPACING));
     obstacles
 }
+
+/// Captured points closer than this to an inner wall face are the wall's (replaced by the
+/// scene's faces), metres: about three times the SR300's depth noise at the bin.
+const WALL_BAND: f64 = 0.004;
 
 /// Grid of the sampled wall faces, metres: finer than the pre-push step `|u|` (5 mm) and the
 /// smallest expansion the local-minimum check works with, so no box slips between two points.
