@@ -48,7 +48,7 @@ fn run(options: &EpisodeOptions) -> EpisodeResult {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills 5-9 of 9 targets (sensed seeds 0-9: 1 full bin; oracle: 5); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     for seed in [0, 1, 2] {
         let r = run(&options("trees/v1_full.yaml", None, seed));
@@ -62,7 +62,7 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills 5-9 of 9 targets (sensed seeds 0-9: 1 full bin; oracle: 5); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v5_transfers_everything_with_a_clearly_larger_volumetric_error() {
     let seed = 0;
     let v5 = run(&options("trees/v5_baseline.yaml", None, seed));
@@ -129,7 +129,7 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills 5-9 of 9 targets (sensed seeds 0-9: 1 full bin; oracle: 5); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
 fn every_demo_succeeds() {
     for (tree, scene) in [
         (
