@@ -8,7 +8,7 @@ use tightpack_bt::{
 };
 use tightpack_workcell::motion_sequence::{MotionSequence, MotionStep};
 
-use super::workcell_access::{robot_model, tool_pose, workcell};
+use super::workcell_access::{arm_joints, robot_model, tool_pose, workcell};
 use crate::{StepSpeeds, TransitPlanner};
 
 /// Moves the arm to the scene's home configuration: straight up to `clearance` above the
@@ -68,11 +68,7 @@ impl StatefulAction for MoveHome {
     fn on_start(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
         let workcell = workcell(ctx)?;
         let home = workcell.scene.robot.home.clone();
-        let joints = workcell
-            .arm
-            .lock()
-            .map_err(|_| NodeError::new("the arm is unusable: a thread panicked while holding it"))?
-            .joint_positions();
+        let joints = arm_joints(workcell)?;
         if joints.len() == home.len()
             && joints
                 .iter()

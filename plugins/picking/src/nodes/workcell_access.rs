@@ -80,6 +80,15 @@ pub fn tool_pose(workcell: &Workcell) -> Result<Pose, NodeError> {
         .tool_pose())
 }
 
+/// The arm's joint positions now, radians.
+pub fn arm_joints(workcell: &Workcell) -> Result<Vec<f64>, NodeError> {
+    Ok(workcell
+        .arm
+        .lock()
+        .map_err(|_| NodeError::new("the arm is unusable: a thread panicked while holding it"))?
+        .joint_positions())
+}
+
 /// The held object's offset from the tool: from its estimate on the cup (`held`, the post-pick
 /// check) when given, else the `object_from_tool` the pick wrote.
 pub fn held_offset(
