@@ -11,7 +11,12 @@ include:
   - subtrees/place.yaml
 trees:
   V5:
-    SubTree: { tree: PackingLoop, _autoremap: true }
+    Sequence:
+      children:
+        # Pose-unaware: the next target is the next unfilled one, whatever a misplaced object
+        # leaves on it (V1-V4 pass over such targets).
+        - Script: { code: "skip_occupied := false" }
+        - SubTree: { tree: PackingLoop, _autoremap: true }
   PackOne:
     Sequence:
       children:
@@ -23,15 +28,21 @@ trees:
               Sequence:
                 children:
                   - SubTree: { tree: SenseAndSelect, _autoremap: true }
-                  - ComputePickPoint: { object: "{object}", pick_point: "{pick_point}", reason: "{reason}" }
-                  # red edge "pick failed" → Sensing. (`Transfer` needs the object's offset
-                  # under the cup, which `Pick` gives only when told the object; the drop then
-                  # keeps whatever orientation the pick gave.)
-                  - Pick:
-                      pick_point: "{pick_point}"
-                      object: "{object}"
-                      object_from_tool: "{object_from_tool}"
-                      reason: "{reason}"
-                      detail: "{detail}"
+                  - Fallback:
+                      children:
+                        - Sequence:
+                            children:
+                              - ComputePickPoint: { object: "{object}", pick_point: "{pick_point}", reason: "{reason}" }
+                              # red edge "pick failed" → Sensing.
+                              - Pick:
+                                  pick_point: "{pick_point}"
+                                  object: "{object}"
+                                  object_from_tool: "{object_from_tool}"
+                                  reason: "{reason}"
+                                  detail: "{detail}"
+                        # ... and Sensing passes this object over next time (as in V1-V4).
+                        - ForceFailure:
+                            child:
+                              ExcludeObject: { object: "{object}", excluded: "{excluded}" }
         # Transfer, then drop above the target centre.
         - SubTree: { tree: DropAtTarget, _autoremap: true }

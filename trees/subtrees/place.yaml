@@ -40,9 +40,12 @@ trees:
       children:
         - Transfer: { target: "{target}", model: "{model}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
         - TightPushPlace: { target: "{target}", model: "{model}", bin: "{target_bin}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
-  # V5 baseline: drop from above the target centre, no orientation adjustment.
+  # V5 baseline: drop from above the target centre, no orientation adjustment. `Transfer` gets
+  # no held offset, so it ends above the target's centre with the tool as the pick left it
+  # (turning the object into the target's orientation would be the pose-aware pipeline, and
+  # for an object held by a side face it asks for a tool pose the arm cannot reach).
   DropAtTarget:
     Sequence:
       children:
-        - Transfer: { target: "{target}", model: "{model}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
+        - Transfer: { target: "{target}", model: "{model}", reason: "{reason}", detail: "{detail}" }
         - DropAbove: { target: "{target}", model: "{model}", reason: "{reason}", detail: "{detail}" }

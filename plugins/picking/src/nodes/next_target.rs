@@ -48,6 +48,7 @@ pub struct NextTarget {
     objects: Input<Vec<ObjectEstimate>>,
     epsilon: Input<f64>,
     cloud: Input<PointCloud>,
+    skip_occupied: Input<bool>,
     target: Output<Pose>,
     index: Output<u64>,
     reason: Output<String>,
@@ -77,6 +78,10 @@ impl NodeSpec for NextTarget {
             .description(
                 "the target bin's cloud, base frame (default: the sensed objects' points)",
             ),
+            Port::input::<bool>("skip_occupied").optional().description(
+                "pass over targets a misplaced object stands on (default true; the \
+                     pose-unaware V5 drops on the next unfilled target whatever lies there)",
+            ),
             Port::input::<f64>("epsilon")
                 .default_value("0.01")
                 .description("ADI within which an object fills a target, m (Eq. 1)"),
@@ -92,6 +97,7 @@ impl NodeSpec for NextTarget {
             objects: ports.input_opaque("objects")?,
             epsilon: ports.input("epsilon")?,
             cloud: ports.input_opaque("cloud")?,
+            skip_occupied: ports.input("skip_occupied")?,
             target: ports.output("target")?,
             index: ports.output("index")?,
             reason: ports.output("reason")?,
@@ -132,6 +138,7 @@ impl SyncAction for NextTarget {
                         .collect(),
                 };
                 let epsilon = self.epsilon.get(ctx)?;
+                let skip_occupied = self.skip_occupied.get_if_written(ctx)?.unwrap_or(true);
                 let open = arrangement.next_open(
                     &Adi::new(&arrangement.model),
                     &poses,
@@ -147,13 +154,14 @@ impl SyncAction for NextTarget {
                         )
                     },
                     |i| {
-                        arrangement.is_occupied(
-                            i,
-                            &points,
-                            OCCUPIED_INSET,
-                            OCCUPIED_LIFT,
-                            OCCUPIED_MIN_POINTS,
-                        )
+                        skip_occupied
+                            && arrangement.is_occupied(
+                                i,
+                                &points,
+                                OCCUPIED_INSET,
+                                OCCUPIED_LIFT,
+                                OCCUPIED_MIN_POINTS,
+                            )
                     },
                 );
                 match open {
