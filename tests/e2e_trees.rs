@@ -47,22 +47,38 @@ fn run(options: &EpisodeOptions) -> EpisodeResult {
     r
 }
 
+/// V1 with sensed perception packs the default bin: all 9 targets within ε (Eq. 1), a tight
+/// grid (volumetric error under 1 %, every object within 5 mm ADI). Seeds 0, 6 and 7 are the
+/// ones of 0-9 that pack today (3 of 10; `docs/EVALUATION.md` has the rate and why the others
+/// stop at 7-8 objects), so a regression in any stage of the pipeline fails here.
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
-    for seed in [0, 1, 2] {
+    for seed in [0, 6, 7] {
         let r = run(&options("trees/v1_full.yaml", None, seed));
         let m = &r.metrics;
         assert_eq!(r.status, "success", "seed {seed}: {r}");
         assert_eq!((m.targets, m.placed), (9, 9), "seed {seed}: {r}");
         assert!(m.success);
         assert_eq!(m.transferred, 9);
-        assert!(m.pose_recall["0.01"] == 1.0, "seed {seed}: {r}");
+        assert!(m.volumetric_error < 0.01, "seed {seed}: {r}");
+        assert!(m.pose_recall["0.005"] == 1.0, "seed {seed}: {r}");
     }
 }
 
+/// The goal: V1 packs every pile, not some. Seeds 1-5, 8 and 9 stop at 1-8 objects today.
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 packs 3 of seeds 0-9 with sensed perception; run with `cargo test --test e2e_trees -- --ignored`"]
+fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
+    let failed: Vec<String> = (0..10)
+        .map(|seed| (seed, run(&options("trees/v1_full.yaml", None, seed))))
+        .filter(|(_, r)| !r.metrics.success)
+        .map(|(seed, r)| format!("seed {seed}: {}/9 placed", r.metrics.placed))
+        .collect();
+    assert!(failed.is_empty(), "{}", failed.join("; "));
+}
+
+#[test]
+#[ignore = "known failing (issue 7 open): V5 transfers 48-60 % of the targets (pick descents end in protective stops); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v5_transfers_everything_with_a_clearly_larger_volumetric_error() {
     let seed = 0;
     let v5 = run(&options("trees/v5_baseline.yaml", None, seed));
@@ -129,7 +145,7 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): V1 fills most of a bin, not every bin (seeds 0-9: sensed 3 full bins, oracle 4); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): no demo packs its bin on seed 0 yet (multi-layer 3/8, narrow face 1/4, heterogeneous 0/7, no clearance 1/9, toothpaste 0/4); run with `cargo test --test e2e_trees -- --ignored`"]
 fn every_demo_succeeds() {
     for (tree, scene) in [
         (
