@@ -105,6 +105,11 @@ pub trait Suction: Send {
     fn vacuum(&self) -> bool;
     /// `true` when an object is held (the seal holds; a pressure sensor on the real cup).
     fn is_attached(&self) -> bool;
+    /// Why the cup did not seal since the vacuum was last switched on, when the device can
+    /// tell (a simulator knows the lip overhung an edge; a real cup reports only pressure).
+    fn seal_failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Why a capture failed.

@@ -31,4 +31,10 @@ impl Suction for SimSuction {
     fn is_attached(&self) -> bool {
         lock_world(&self.world).held_object().is_some()
     }
+
+    fn seal_failure(&self) -> Option<String> {
+        lock_world(&self.world)
+            .last_seal_failure()
+            .map(|(object, failure)| format!("object {object}: {failure}"))
+    }
 }

@@ -149,21 +149,21 @@ impl MotionSequence {
                 Ok(None)
             }
             MotionStep::ExpectAttached(expected) => {
-                let attached = workcell
-                    .suction
-                    .lock()
-                    .map_err(|_| {
-                        fail(
-                            FailureKind::Hardware,
-                            "the suction's handle is poisoned".into(),
-                        )
-                    })?
-                    .is_attached();
+                let suction = workcell.suction.lock().map_err(|_| {
+                    fail(
+                        FailureKind::Hardware,
+                        "the suction's handle is poisoned".into(),
+                    )
+                })?;
+                let attached = suction.is_attached();
                 match (attached, *expected) {
                     (true, true) | (false, false) => Ok(None),
                     (false, true) => Err(fail(
                         FailureKind::NotAttached,
-                        "the cup holds no object".into(),
+                        match suction.seal_failure() {
+                            Some(why) => format!("the cup holds no object ({why})"),
+                            None => "the cup holds no object".into(),
+                        },
                     )),
                     (true, false) => Err(fail(
                         FailureKind::StillAttached,
