@@ -7,7 +7,6 @@
 //! - [`tight_push_place`]: Algorithm 3 for containers without clearance.
 //! - [`PushMotion`]: the tool waypoints that execute a push with the object on the cup.
 //! - [`push_steps`] and [`tight_push_place_steps`]: the arm and suction steps the nodes run.
-//! - [`bin_wall_points`]: the bin's walls as obstacles of Algorithm 2, seen by the camera or not.
 //! - [`PushBox`]: the `ε`-expanded object box and its intersection with a cloud.
 //!
 //! Its nodes ([`nodes`]: `AdaptivePush`, `ConstantPush`, `TightPushPlace`) are registered by
@@ -15,7 +14,6 @@
 #![deny(missing_docs)]
 
 mod adaptive_push;
-mod bin_wall_points;
 mod constant_push;
 pub mod nodes;
 mod pre_push_search;
@@ -28,7 +26,6 @@ mod synthetic_bin;
 mod tight_push_place;
 
 pub use adaptive_push::{AdaptivePushParams, PushPlan, adaptive_push, push_vector};
-pub use bin_wall_points::bin_wall_points;
 pub use constant_push::constant_push;
 pub use pre_push_search::{PrePushSearch, search_pre_push};
 pub use push_box::{PushBox, raise, vertical_axis, vertical_extent};

@@ -97,6 +97,39 @@ impl Bin {
         (self.base_from_bin * Translation3::from(centre), half)
     }
 
+    /// Points on the four inner wall faces, from the floor to the top of the walls, in the
+    /// base frame, on a grid of about `spacing` metres (at least 1 mm). The scene knows where
+    /// the walls are even where a camera does not see them (the inner face nearest the camera
+    /// is seen edge-on; the arm hides the walls beside it): obstacles for the pre-push box of
+    /// Algorithm 2 and for the tool beside a pick point.
+    pub fn inner_wall_points(&self, spacing: f64) -> Vec<Point3<f64>> {
+        let spacing = if spacing.is_finite() {
+            spacing.max(0.001)
+        } else {
+            0.001
+        };
+        let h = self.inner_size / 2.0;
+        let height = self.inner_size.z;
+        let steps = |length: f64| (length / spacing).ceil().max(1.0) as usize;
+        let (nx, ny, nz) = (steps(2.0 * h.x), steps(2.0 * h.y), steps(height));
+        let mut points = Vec::with_capacity(2 * (nx + ny + 2) * (nz + 1));
+        for k in 0..=nz {
+            let z = height * k as f64 / nz as f64;
+            // The ±y walls span x; the ±x walls span y (corners belong to both).
+            for i in 0..=nx {
+                let x = -h.x + 2.0 * h.x * i as f64 / nx as f64;
+                points.push(Point3::new(x, -h.y, z));
+                points.push(Point3::new(x, h.y, z));
+            }
+            for j in 0..=ny {
+                let y = -h.y + 2.0 * h.y * j as f64 / ny as f64;
+                points.push(Point3::new(-h.x, y, z));
+                points.push(Point3::new(h.x, y, z));
+            }
+        }
+        points.into_iter().map(|p| self.base_from_bin * p).collect()
+    }
+
     /// `true` when a base-frame point lies inside the bin's inner volume (grown by `margin`).
     pub fn contains(&self, p: &Point3<f64>, margin: f64) -> bool {
         let q = self.base_from_bin.inverse_transform_point(p);
@@ -110,5 +143,54 @@ impl Bin {
     /// The base-frame point at the centre of the inner floor.
     pub fn floor_centre(&self) -> Point3<f64> {
         self.base_from_bin * Point3::origin()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    fn bin() -> Bin {
+        Bin {
+            name: "target".into(),
+            base_from_bin: Pose::from_parts(
+                Translation3::new(0.4763, 0.275, 0.005),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians()),
+            ),
+            inner_size: Vector3::new(0.189, 0.279, 0.08),
+            wall_thickness: 0.005,
+            wall_compliance: WallCompliance {
+                stiffness: 3000.0,
+                damping: 30.0,
+                max_deflection: 0.01,
+            },
+        }
+    }
+
+    #[test]
+    fn every_point_lies_on_an_inner_wall_face_and_the_faces_are_covered() {
+        let bin = bin();
+        let points = bin.inner_wall_points(0.0025);
+        let h = bin.inner_size / 2.0;
+        let local: Vec<_> = points
+            .iter()
+            .map(|p| bin.base_from_bin.inverse_transform_point(p))
+            .collect();
+        for q in &local {
+            let on_x = (q.x.abs() - h.x).abs() < 1e-9 && q.y.abs() <= h.y + 1e-9;
+            let on_y = (q.y.abs() - h.y).abs() < 1e-9 && q.x.abs() <= h.x + 1e-9;
+            assert!(on_x || on_y, "{q:?} is on no wall face");
+            assert!(q.z >= -1e-9 && q.z <= bin.inner_size.z + 1e-9, "{q:?}");
+        }
+        // No gap wider than the spacing along the −y wall at mid height.
+        let mut xs: Vec<f64> = local
+            .iter()
+            .filter(|q| (q.y + h.y).abs() < 1e-9 && (q.z - 0.04).abs() < 0.0013)
+            .map(|q| q.x)
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        assert!((xs[0] + h.x).abs() < 1e-9 && (xs[xs.len() - 1] - h.x).abs() < 1e-9);
+        assert!(xs.windows(2).all(|w| w[1] - w[0] <= 0.0025 + 1e-9));
     }
 }

@@ -7,7 +7,7 @@ use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::scene::Bin;
 use tightpack_workcell::{CuboidModel, ObjectEstimate, PointCloud, Pose};
 
-use crate::{PushError, bin_wall_points};
+use crate::PushError;
 
 /// `Pose`: a rigid transform.
 pub fn pose_type() -> PortType {
@@ -185,7 +185,7 @@ pub fn without_held(
 
 /// Algorithm 2's obstacle set `X` for a push into `bin`: the `captured` cloud without the held
 /// object's column (the object at `held` on the cup, see [`without_held`]), plus the bin's
-/// inner wall faces from the scene ([`bin_wall_points`]): a capture with the arm over the bin
+/// inner wall faces from the scene ([`Bin::inner_wall_points`]): a capture with the arm over the bin
 /// does not show the walls beside the target, and they are obstacles all the same. Where the
 /// walls are, the scene's faces replace what the camera saw: the camera's points on a wall
 /// face scatter a few millimetres into the bin (depth noise on a surface seen at a grazing
@@ -207,7 +207,7 @@ pub fn push_obstacles(
         })
         .collect();
     let mut obstacles = without_held(off_the_walls, model, held, 0.01);
-    obstacles.extend(bin_wall_points(bin, WALL_POINT_SPACING));
+    obstacles.extend(bin.inner_wall_points(WALL_POINT_SPACING));
     obstacles
 }
 
