@@ -12,7 +12,7 @@
 use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::{CuboidModel, Pose, TopFaceSegment};
 
-use crate::{FaceRectangle, grip_point, visible_offset};
+use crate::{FaceRectangle, visible_offset};
 
 /// Settings of Algorithm 4, with the paper's values as defaults where it gives them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,8 +64,7 @@ pub struct Correction {
     pub segment: u32,
     /// Index of the matched target in the targets given.
     pub target: usize,
-    /// `x_c`: where the cup takes the object: the segment's centroid for a push, for a pull
-    /// the point of the seen face farthest from its edges ([`grip_point`]).
+    /// `x_c`: the segment's centre, where the cup takes the object.
     pub centre: Point3<f64>,
     /// The planar motion to apply to the object, metres.
     pub motion: Vector3<f64>,
@@ -168,8 +167,7 @@ pub fn fine_correction_step(
                 kind: CorrectionKind::Pull,
                 segment: segment.segment,
                 target,
-                // The cup must seal to drag the object: where the seen face is widest.
-                centre: grip_point(&segment.cloud.points, 0.002).unwrap_or(segment.centroid),
+                centre: segment.centroid,
                 motion: planar,
                 tilt,
                 normal: n,

@@ -14,7 +14,6 @@
 mod correction_motion;
 mod correction_steps;
 mod fine_correction_step;
-mod grip_point;
 mod hausdorff;
 pub mod nodes;
 mod visible_offset;
@@ -24,7 +23,6 @@ pub use correction_steps::{CorrectionSpeeds, correction_steps};
 pub use fine_correction_step::{
     Correction, CorrectionKind, FineCorrectionParams, fine_correction_step, nearest_target,
 };
-pub use grip_point::grip_point;
 pub use hausdorff::{FaceRectangle, hausdorff};
 pub use visible_offset::{VisibleOffset, visible_offset};
 
