@@ -277,6 +277,31 @@ impl Arrangement {
             .map(|i| (i, self.targets[i]))
     }
 
+    /// Target `index` seen from above: its frame, the model's two horizontal axes in it and
+    /// the heights of its bottom and top faces. The target's up axis may be any of ±x, ±y, ±z
+    /// of the model (the -z face up is the same face class).
+    fn footprint(&self, index: usize) -> Option<TargetFootprint> {
+        let target = self.targets.get(index)?;
+        let object_from_base = target.inverse();
+        let half = self.model.half_extents();
+        let up = object_from_base.rotation * Vector3::z();
+        let vertical = (0..3).max_by(|&i, &j| up[i].abs().total_cmp(&up[j].abs()))?;
+        let axes = match vertical {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        };
+        let z = target.translation.vector.z;
+        let half_height = up.abs().dot(&half);
+        Some(TargetFootprint {
+            object_from_base,
+            half,
+            axes,
+            bottom: z - half_height,
+            top: z + half_height,
+        })
+    }
+
     /// Whether something stands on target `index` although no object fills it: at least
     /// `min_points` of `points` (the sensed objects' points, base frame) lie inside its
     /// footprint shrunk by `inset` on every side, more than `lift` above its bottom face. A
@@ -290,20 +315,15 @@ impl Arrangement {
         lift: f64,
         min_points: usize,
     ) -> bool {
-        let Some(target) = self.targets.get(index) else {
+        let Some(f) = self.footprint(index) else {
             return false;
         };
-        let object_from_base = target.inverse();
-        let h = self.model.half_extents();
-        // The target's up axis may be any of ±x, ±y, ±z of the model: the footprint is over
-        // the two horizontal axes, the height is measured along the base frame's z.
-        let up_in_object = object_from_base.rotation * Vector3::z();
-        let bottom = target.translation.vector.z - up_in_object.abs().dot(&h);
+        let [a, b] = f.axes;
         let inside = points
             .iter()
-            .filter(|p| p.z >= bottom + lift)
-            .map(|p| object_from_base * p)
-            .filter(|p| (0..3).all(|k| up_in_object[k].abs() > 0.5 || p[k].abs() <= h[k] - inset))
+            .filter(|p| p.z >= f.bottom + lift)
+            .map(|p| f.object_from_base * p)
+            .filter(|p| p[a].abs() <= f.half[a] - inset && p[b].abs() <= f.half[b] - inset)
             .count();
         inside >= min_points
     }
@@ -324,19 +344,11 @@ impl Arrangement {
         cell: f64,
         min_fraction: f64,
     ) -> bool {
-        let Some(target) = self.targets.get(index) else {
+        let Some(f) = self.footprint(index) else {
             return false;
         };
-        let object_from_base = target.inverse();
-        let h = self.model.half_extents();
-        let up_in_object = object_from_base.rotation * Vector3::z();
-        let top = target.translation.vector.z + up_in_object.abs().dot(&h);
-        let axes: Vec<usize> = (0..3).filter(|&k| up_in_object[k].abs() <= 0.5).collect();
-        let [a, b] = [axes.first().copied(), axes.get(1).copied()];
-        let (Some(a), Some(b)) = (a, b) else {
-            return false;
-        };
-        let (half_a, half_b) = (h[a] - inset, h[b] - inset);
+        let [a, b] = f.axes;
+        let (half_a, half_b) = (f.half[a] - inset, f.half[b] - inset);
         if half_a <= 0.0 || half_b <= 0.0 || cell <= 0.0 {
             return false;
         }
@@ -349,9 +361,9 @@ impl Arrangement {
         let mut covered = vec![false; na * nb];
         for p in points
             .iter()
-            .filter(|p| (p.z - top).abs() <= height_tolerance)
+            .filter(|p| (p.z - f.top).abs() <= height_tolerance)
         {
-            let q = object_from_base * p;
+            let q = f.object_from_base * p;
             let (u, v) = (q[a] + half_a, q[b] + half_b);
             if u < 0.0 || v < 0.0 || u >= 2.0 * half_a || v >= 2.0 * half_b {
                 continue;
@@ -380,9 +392,9 @@ impl Arrangement {
     }
 
     /// The first target in fill order that is neither filled (Eq. 1, or `seen_filled`: see
-    /// [`Arrangement::is_covered`]) nor occupied ([`Arrangement::is_occupied`] with
-    /// `occupied`), with its index; `Err(blocked)` lists
-    /// the unfilled targets when every one of them is occupied, `Ok(None)` means all are filled.
+    /// [`Arrangement::is_covered`]) nor occupied (`occupied`: see
+    /// [`Arrangement::is_occupied`]), with its index; `Err(blocked)` lists the unfilled
+    /// targets when every one of them is occupied, `Ok(None)` means all are filled.
     pub fn next_open(
         &self,
         adi: &Adi,
@@ -462,6 +474,17 @@ fn resting_rotation(face: FaceAxis, swapped: bool) -> UnitQuaternion<f64> {
         m.set_column(face.index(), &-Vector3::z());
     }
     UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
+}
+
+/// A target pose as [`Arrangement::is_occupied`] and [`Arrangement::is_covered`] look at it.
+struct TargetFootprint {
+    object_from_base: Pose,
+    half: Vector3<f64>,
+    /// The model axes that lie horizontal at the target.
+    axes: [usize; 2],
+    /// Heights of the bottom and top faces, base frame, metres.
+    bottom: f64,
+    top: f64,
 }
 
 #[cfg(test)]
