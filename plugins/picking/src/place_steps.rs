@@ -55,11 +55,20 @@ pub fn release_steps(release: &Pose, retreat_height: f64, speeds: &StepSpeeds) -
     ]
 }
 
-/// The V5 baseline's drop: to `drop` with the object held, vacuum off, a pause while it falls,
-/// and the retreat.
+/// The V5 baseline's drop: down to `drop` with the object held, vacuum off, a pause while it
+/// falls, and the retreat. The way down is guarded: when the hanging object meets something
+/// (an object dropped earlier on this target) it is let go there, as a drop from above does,
+/// instead of being pressed on until the arm's protective stop leaves it on the cup.
 pub fn drop_steps(drop: &Pose, retreat_height: f64, speeds: &StepSpeeds) -> Vec<MotionStep> {
     vec![
-        MotionStep::move_to("drop", vec![*drop], speeds.transit).holding(),
+        MotionStep::guarded(
+            "drop",
+            vec![*drop],
+            speeds.contact,
+            speeds.contact_force,
+            ContactRule::Allow,
+        )
+        .holding(),
         MotionStep::Vacuum(false),
         MotionStep::Dwell(2.0 * speeds.settle),
         MotionStep::ExpectAttached(false),
