@@ -13,9 +13,10 @@ trees:
   V5:
     Sequence:
       children:
-        # Pose-unaware: the next target is the next unfilled one, whatever a misplaced object
-        # leaves on it (V1-V4 pass over such targets).
-        - Script: { code: "skip_occupied := false" }
+        # Pose-unaware: the next target is the one after the transfers so far, whatever the
+        # target bin shows (V1-V4 fill the first target no object is within ε of, and pass
+        # over targets a misplaced object stands on).
+        - Script: { code: "pose_aware := false" }
         - SubTree: { tree: PackingLoop, _autoremap: true }
   PackOne:
     Sequence:

@@ -5,7 +5,8 @@
 #
 # - Success: `NextTarget` finds every target filled by a sensed object within ε (`full`).
 # - Failure: every unfilled target is occupied by an object not within ε of it (`blocked`);
-#   a variant that sets `skip_occupied := false` (V5) places on the next unfilled target anyway.
+#   a variant that sets `pose_aware := false` (V5) ignores what the bin shows and places on
+#   the target after the transfers counted so far (success after the last one).
 # - Failure: `PackOne` failed three times in a row for one target (nothing left to try: the
 #   source bin is empty, no object can be picked, the slot cannot be reached).
 #
@@ -46,7 +47,7 @@ trees:
                                             noise: "{@noise}"
                                             seed: "{@seed}"
                                             objects: "{placed_objects}"
-                                  - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", cloud: "{target_bin_cloud}", skip_occupied: "{skip_occupied}", target: "{target}", reason: "{next_target}" }
+                                  - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", cloud: "{target_bin_cloud}", pose_aware: "{pose_aware}", target: "{target}", reason: "{next_target}" }
                                   - NextTarget: { bin: "{target_bin}", objects: "{@no_objects}", target: "{target}", reason: "{next_target}" }
                             # No target left: every one filled (`full`, a success), or every
                             # unfilled one occupied by a misplaced object (`blocked`, a failure).

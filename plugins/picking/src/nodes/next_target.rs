@@ -36,6 +36,9 @@ const COVERED_FRACTION: f64 = 0.9;
 /// on which the objects' points show something standing (a misplaced object, two touching
 /// objects sensed as one) is passed over: a placement there would land on it.
 ///
+/// With `pose_aware` false (the V5 baseline, which does not reason about where objects are)
+/// the objects and the cloud are ignored: the next target is the one after the transfers.
+///
 /// - **Success**: `target` and `index` are written.
 /// - **Failure**: every target is filled (`reason` = `full`), every unfilled one is occupied
 ///   (`reason` = `blocked`), or the arrangement cannot be built (`reason` = `no_arrangement`).
@@ -48,7 +51,7 @@ pub struct NextTarget {
     objects: Input<Vec<ObjectEstimate>>,
     epsilon: Input<f64>,
     cloud: Input<PointCloud>,
-    skip_occupied: Input<bool>,
+    pose_aware: Input<bool>,
     target: Output<Pose>,
     index: Output<u64>,
     reason: Output<String>,
@@ -78,9 +81,9 @@ impl NodeSpec for NextTarget {
             .description(
                 "the target bin's cloud, base frame (default: the sensed objects' points)",
             ),
-            Port::input::<bool>("skip_occupied").optional().description(
-                "pass over targets a misplaced object stands on (default true; the \
-                     pose-unaware V5 drops on the next unfilled target whatever lies there)",
+            Port::input::<bool>("pose_aware").optional().description(
+                "read `objects` and `cloud` (default true); false: the target after the \
+                     transfers counted so far, whatever lies in the bin (the pose-unaware V5)",
             ),
             Port::input::<f64>("epsilon")
                 .default_value("0.01")
@@ -97,7 +100,7 @@ impl NodeSpec for NextTarget {
             objects: ports.input_opaque("objects")?,
             epsilon: ports.input("epsilon")?,
             cloud: ports.input_opaque("cloud")?,
-            skip_occupied: ports.input("skip_occupied")?,
+            pose_aware: ports.input("pose_aware")?,
             target: ports.output("target")?,
             index: ports.output("index")?,
             reason: ports.output("reason")?,
@@ -121,7 +124,12 @@ impl SyncAction for NextTarget {
                 return Ok(Status::Failure);
             }
         };
-        let next = match optional(ctx, &self.objects)? {
+        let pose_aware = self.pose_aware.get_if_written(ctx)?.unwrap_or(true);
+        let objects = match pose_aware {
+            true => optional(ctx, &self.objects)?,
+            false => None,
+        };
+        let next = match objects {
             Some(objects) => {
                 let poses: Vec<Pose> = objects
                     .iter()
@@ -138,7 +146,6 @@ impl SyncAction for NextTarget {
                         .collect(),
                 };
                 let epsilon = self.epsilon.get(ctx)?;
-                let skip_occupied = self.skip_occupied.get_if_written(ctx)?.unwrap_or(true);
                 let open = arrangement.next_open(
                     &Adi::new(&arrangement.model),
                     &poses,
@@ -154,14 +161,13 @@ impl SyncAction for NextTarget {
                         )
                     },
                     |i| {
-                        skip_occupied
-                            && arrangement.is_occupied(
-                                i,
-                                &points,
-                                OCCUPIED_INSET,
-                                OCCUPIED_LIFT,
-                                OCCUPIED_MIN_POINTS,
-                            )
+                        arrangement.is_occupied(
+                            i,
+                            &points,
+                            OCCUPIED_INSET,
+                            OCCUPIED_LIFT,
+                            OCCUPIED_MIN_POINTS,
+                        )
                     },
                 );
                 match open {
