@@ -3,7 +3,8 @@
 //!
 //! - `placed`: targets of `Â_goal` matched one to one by an object within `ε` (Eq. 1, ADI
 //!   distance, [`ArrangementMatch`]); `success` is Eq. 1 for every target of every target bin.
-//! - `transferred`: objects resting inside a target bin, whatever their pose.
+//! - `transferred`: objects resting in the space of a target bin (between its walls, also on
+//!   top of others above the rim), whatever their pose.
 //! - `volumetric_error`: unoccupied fraction of the ideal target volume, from a final frame of
 //!   each target bin's camera with the sensed points projected to the bin floor
 //!   ([`volumetric_error`]); the paper reports it in percent.
@@ -140,7 +141,7 @@ impl PackingState {
                     .targets
                     .iter()
                     .filter_map(|t| scene.bin(&t.bin))
-                    .any(|b| b.contains(&p, IN_BIN_MARGIN))
+                    .any(|b| b.holds(&p, IN_BIN_MARGIN))
             })
             .count();
         state

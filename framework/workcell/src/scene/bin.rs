@@ -130,6 +130,15 @@ impl Bin {
         points.into_iter().map(|p| self.base_from_bin * p).collect()
     }
 
+    /// `true` when a base-frame point lies between the bin's walls (grown by `margin`) at any
+    /// height above its floor: the space of the bin, where an object resting on others that
+    /// stand higher than the rim is still in the bin.
+    pub fn holds(&self, p: &Point3<f64>, margin: f64) -> bool {
+        let q = self.base_from_bin.inverse_transform_point(p);
+        let h = self.inner_size / 2.0;
+        q.x.abs() <= h.x + margin && q.y.abs() <= h.y + margin && q.z >= -margin
+    }
+
     /// `true` when a base-frame point lies inside the bin's inner volume (grown by `margin`).
     pub fn contains(&self, p: &Point3<f64>, margin: f64) -> bool {
         let q = self.base_from_bin.inverse_transform_point(p);
