@@ -77,8 +77,11 @@ fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
     assert!(failed.is_empty(), "{}", failed.join("; "));
 }
 
+/// V5, the pose-unaware baseline, moves every object into the target bin, roughly: a far
+/// larger volumetric error and ADI than V1's on the same pile, and none of V1's primitives.
+/// (Over seeds 0-9 it transfers all 9 on six; on the others the last one or two objects are
+/// unreachable tilted faces or picks that do not seal, see `docs/EVALUATION.md`.)
 #[test]
-#[ignore = "known failing (issue 7 open): V5 transfers 48-60 % of the targets (pick descents end in protective stops); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v5_transfers_everything_with_a_clearly_larger_volumetric_error() {
     let seed = 0;
     let v5 = run(&options("trees/v5_baseline.yaml", None, seed));
