@@ -202,4 +202,19 @@ mod tests {
         assert!((xs[0] + h.x).abs() < 1e-9 && (xs[xs.len() - 1] - h.x).abs() < 1e-9);
         assert!(xs.windows(2).all(|w| w[1] - w[0] <= 0.0025 + 1e-9));
     }
+
+    #[test]
+    fn the_space_of_the_bin_goes_up_past_the_rim_but_not_past_the_walls() {
+        let bin = bin();
+        let at = |x: f64, y: f64, z: f64| bin.base_from_bin * Point3::new(x, y, z);
+        // An object stacked on others, its centre 3 cm above the 8 cm rim.
+        let stacked = at(0.05, -0.1, 0.11);
+        assert!(bin.holds(&stacked, 0.01));
+        assert!(!bin.contains(&stacked, 0.01));
+        // Beyond a wall, or under the floor, at any height: not in the bin.
+        assert!(!bin.holds(&at(0.0, 0.14 + 0.011, 0.04), 0.01));
+        assert!(!bin.holds(&at(0.1 + 0.011, 0.0, 0.2), 0.01));
+        assert!(!bin.holds(&at(0.0, 0.0, -0.011), 0.01));
+        assert!(bin.holds(&at(0.0, 0.0, 0.0), 0.0));
+    }
 }
