@@ -36,7 +36,7 @@ pub use run_episode::{load_tree, run_episode, run_loaded_episode, run_loaded_epi
 pub use sim_backend::{
     DEFAULT_PUSH_H_FRACTION, MIN_PUSH_EPSILON, NO_OBJECTS_ENTRY, NOISE_ENTRY, PERCEPTION_ENTRY,
     PUSH_EPSILON_ENTRY, PUSH_H_FRACTION_ENTRY, SEED_ENTRY, SOURCE_BIN_POSE_ENTRY,
-    SimWorkcellBackend, TARGET_ENTRIES,
+    SimWorkcellBackend, TARGET_ENTRIES, resting_objects,
 };
 pub use snapshot_camera::{DEPTH_PNG_UNIT_M, SnapshotCamera};
 pub use top_down_view::{top_down_camera, write_top_down_views};

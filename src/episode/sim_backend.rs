@@ -10,7 +10,7 @@ use tightpack_bt::observer::TraceEvent;
 use tightpack_bt::{RunEnd, RunOutcome, ScopeId, Status, Tree};
 use tightpack_sensing::nodes::SensingMode;
 use tightpack_sim::{SimClock, SimWorkcell, SimWorld};
-use tightpack_workcell::hardware::{Camera, Shared, Workcell};
+use tightpack_workcell::hardware::{Camera, Shared, TrueObject, Workcell};
 use tightpack_workcell::scene::Scene;
 use tightpack_workcell::{Arrangement, PerceptionNoise};
 
@@ -192,7 +192,10 @@ impl SimWorkcellBackend {
             self.arrangements.iter().map(Arrangement::len).sum(),
             self.workcell.counters.clone(),
             Box::new(move || match world.lock() {
-                Ok(w) => PackingState::measure(&scene, &arrangements, &w.objects(), epsilon).placed,
+                Ok(w) => {
+                    PackingState::measure(&scene, &arrangements, &resting_objects(&w), epsilon)
+                        .placed
+                }
                 Err(_) => 0,
             }),
         );
@@ -230,7 +233,7 @@ impl SimWorkcellBackend {
         Ok(PackingState::measure(
             &self.scene,
             &self.arrangements,
-            &world.objects(),
+            &resting_objects(&world),
             self.config.epsilon,
         ))
     }
@@ -316,4 +319,15 @@ impl SimWorkcellBackend {
                 .collect(),
         })
     }
+}
+
+/// The true objects less the one on the cup: an object still held over a target bin when the
+/// episode ends is neither transferred nor placed.
+pub fn resting_objects(world: &SimWorld) -> Vec<TrueObject> {
+    let held = world.held_object();
+    world
+        .objects()
+        .into_iter()
+        .filter(|o| Some(o.index) != held)
+        .collect()
 }

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use crate::episode::{DEFAULT_PLACEMENT_EPSILON, PackingState};
+use crate::episode::{DEFAULT_PLACEMENT_EPSILON, PackingState, resting_objects};
 use tightpack_bt::{Observer, Status, StatusChange};
 use tightpack_sim::SharedWorld;
 use tightpack_workcell::Arrangement;
@@ -83,7 +83,7 @@ impl Observer for PlacementObserver {
         let state = PackingState::measure(
             &self.scene,
             &self.arrangements,
-            &world.objects(),
+            &resting_objects(&world),
             DEFAULT_PLACEMENT_EPSILON,
         );
         let errors = &state.placement_errors;
