@@ -394,7 +394,9 @@ impl Arrangement {
     /// The first target in fill order that is neither filled (Eq. 1, or `seen_filled`: see
     /// [`Arrangement::is_covered`]) nor occupied (`occupied`: see
     /// [`Arrangement::is_occupied`]), with its index; `Err(blocked)` lists the unfilled
-    /// targets when every one of them is occupied, `Ok(None)` means all are filled.
+    /// targets when every one of them is occupied, `Ok(None)` means all are filled. A target
+    /// under a filled target of a higher layer ([`Arrangement::stands_on`]) counts as filled:
+    /// the camera cannot see it, and the object above rests on what fills it.
     pub fn next_open(
         &self,
         adi: &Adi,
@@ -408,6 +410,14 @@ impl Arrangement {
             .into_iter()
             .filter(|&i| !seen_filled(i))
             .collect();
+        // A target under a filled one of a higher layer is hidden from the camera, and the
+        // object above rests at its height on whatever fills it: it counts as filled.
+        let filled = |j: usize| !unfilled.contains(&j);
+        let unfilled: Vec<usize> = unfilled
+            .iter()
+            .copied()
+            .filter(|&i| !(0..self.targets.len()).any(|j| filled(j) && self.stands_on(j, i)))
+            .collect();
         if unfilled.is_empty() {
             return Ok(None);
         }
@@ -415,6 +425,17 @@ impl Arrangement {
             Some(i) => Ok(Some((i, self.targets[i]))),
             None => Err(unfilled),
         }
+    }
+
+    /// Whether target `upper` lies on top of target `lower`: the same column of the grid, in a
+    /// higher layer.
+    pub fn stands_on(&self, upper: usize, lower: usize) -> bool {
+        let (Some(a), Some(b)) = (self.targets.get(upper), self.targets.get(lower)) else {
+            return false;
+        };
+        let (a, b) = (a.translation.vector, b.translation.vector);
+        let column = self.model.half_extents().min();
+        (a.xy() - b.xy()).norm() < column && a.z > b.z + 1e-6
     }
 
     /// The target boxes in the bin frame as `(centre, half_extents)`, axis-aligned with the bin:
@@ -557,5 +578,30 @@ mod tests {
         let along = target.rotation * Vector3::x() * 0.01;
         let shifted: Vec<Point3<f64>> = top.iter().map(|p| p + along).collect();
         assert!(!goal.is_covered(0, &shifted, 0.002, 0.005, 0.005, 0.9));
+    }
+
+    /// Two layers of the default 3 x 3 goal: the upper layer seen in place fills the whole
+    /// goal (the camera sees only it); one upper object fills the target under it, and the
+    /// next open target is the first of the lower layer that nothing stands on.
+    #[test]
+    fn a_target_under_a_filled_upper_target_counts_as_filled() {
+        let scene = crate::scene::Scene::default_embedded();
+        let mut spec = scene.targets[0].clone();
+        spec.layers = 2;
+        let goal = Arrangement::for_target(&scene, &spec).expect("two layers fit the bin");
+        assert_eq!(goal.len(), 18);
+        let adi = Adi::new(&goal.model);
+        let upper: Vec<usize> = (9..18).collect();
+        for &j in &upper {
+            let under: Vec<usize> = (0..18).filter(|&i| goal.stands_on(j, i)).collect();
+            assert_eq!(under, vec![j - 9], "target {j} stands on the one below it");
+        }
+        let seen: Vec<Pose> = upper.iter().map(|&j| goal.targets[j]).collect();
+        let open = goal.next_open(&adi, &seen, 0.01, |_| false, |_| false);
+        assert_eq!(open, Ok(None));
+        let open = goal.next_open(&adi, &seen[..1], 0.01, |_| false, |_| false);
+        assert_eq!(open.map(|o| o.map(|(i, _)| i)), Ok(Some(1)));
+        // Nothing is buried under an upper target nobody fills.
+        assert!(!goal.stands_on(0, 9) && !goal.stands_on(1, 0));
     }
 }
