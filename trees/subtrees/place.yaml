@@ -18,16 +18,35 @@ trees:
       children:
         - CaptureBinCloud: { bin: "{target_bin}", cloud: "{target_cloud}", reason: "{reason}", detail: "{detail}" }
         - Transfer: { target: "{target}", model: "{model}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
-        - AdaptivePush:
-            target: "{target}"
-            cloud: "{target_cloud}"
-            model: "{model}"
-            bin: "{target_bin}"
-            object_from_tool: "{object_from_tool}"
-            epsilon: "{@push_epsilon}"
-            h_fraction: "{@push_h_fraction}"
-            reason: "{reason}"
-            detail: "{detail}"
+        - Fallback:
+            children:
+              - AdaptivePush:
+                  target: "{target}"
+                  cloud: "{target_cloud}"
+                  model: "{model}"
+                  bin: "{target_bin}"
+                  object_from_tool: "{object_from_tool}"
+                  epsilon: "{@push_epsilon}"
+                  h_fraction: "{@push_h_fraction}"
+                  reason: "{reason}"
+                  detail: "{detail}"
+              # red edge "no collision-free pre-push pose" (the plan failed before the arm
+              # moved; the object still hangs over its target): the last cell of a row,
+              # whose only free room is the few millimetres to the walls. Tight push-place
+              # (Algorithm 3) comes in above the neighbours and leans on the compliant walls.
+              - Sequence:
+                  children:
+                    - ScriptCondition: { code: "reason == 'no_room' || reason == 'max_iterations' || reason == 'push_too_long'" }
+                    - TightPushPlace:
+                        target: "{target}"
+                        cloud: "{target_cloud}"
+                        model: "{model}"
+                        bin: "{target_bin}"
+                        object_from_tool: "{object_from_tool}"
+                        epsilon: "{@push_epsilon}"
+                        h_fraction: "{@push_h_fraction}"
+                        reason: "{reason}"
+                        detail: "{detail}"
   # V3: release at the target pose from above, no push.
   PlaceFromAbove:
     Sequence:
