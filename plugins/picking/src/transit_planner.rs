@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 use tightpack_workcell::Pose;
 use tightpack_workcell::robot::{
     ArmCollisionChecker, CartesianPathOptions, IkOptions, IkTarget, Obstacle, RobotModel,
-    TransitCache, TransitOptions,
+    TransitCache, TransitOptions, WorkcellObstacles,
 };
 use tightpack_workcell::scene::Scene;
 
@@ -25,12 +25,7 @@ pub struct TransitPlanner {
 impl TransitPlanner {
     /// A planner around the bins of `scene` for `robot`, with an empty cache.
     pub fn new(robot: Arc<RobotModel>, scene: &Scene) -> TransitPlanner {
-        let obstacles = scene
-            .bins
-            .iter()
-            .flat_map(|b| b.boxes())
-            .map(|(pose, half)| Obstacle::new(pose, half))
-            .collect();
+        let obstacles = WorkcellObstacles::of_bins(scene).obstacles().to_vec();
         TransitPlanner {
             checker: Arc::new(ArmCollisionChecker::new(&robot)),
             robot,

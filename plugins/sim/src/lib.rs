@@ -36,7 +36,6 @@ mod sim_world;
 mod sim_world_tool;
 mod suction_cup;
 pub mod suction_seal;
-pub mod table_box;
 mod tool_motion;
 pub mod tool_trajectory;
 

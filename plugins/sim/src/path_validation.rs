@@ -19,21 +19,18 @@ use std::sync::Arc;
 use tightpack_workcell::Pose;
 use tightpack_workcell::hardware::MotionError;
 use tightpack_workcell::robot::{
-    ArmCollisionChecker, CartesianPathOptions, CollisionOptions, Contact, JointTrajectory,
-    LinkCollision, Obstacle, PathError, RobotModel, TimingOptions,
+    ArmLineCheck, CartesianPathOptions, JointTrajectory, PLANNING_SPEED, RobotModel,
+    TOOL_BODY_LINK, TimingOptions, WorkcellObstacles,
 };
-use tightpack_workcell::scene::{BinWall, Scene};
+use tightpack_workcell::scene::Scene;
 
-use crate::table_box::table_box;
 use crate::tool_trajectory::{ToolTrajectory, TrajectorySample};
 
 /// The link of the tool, simulated as a body rather than checked as an obstacle.
-pub const TOOL_LINK: &str = "suction_tool";
-/// How far below the table top its obstacle box sits, metres (the base link stands on it).
-pub const TABLE_CLEARANCE: f64 = 0.001;
+pub const TOOL_LINK: &str = TOOL_BODY_LINK;
 /// Tool speed (m/s and rad/s) at which Cartesian lines are handed to the robot model, so that
 /// its joint-velocity check never refuses them: this validator re-times them itself.
-pub const PLANNING_CRAWL: f64 = 1e-3;
+pub const PLANNING_CRAWL: f64 = PLANNING_SPEED;
 /// Sampling period of joint-space motions, seconds.
 pub const JOINT_SAMPLE_PERIOD: f64 = 0.01;
 /// Joint acceleration of joint-space motions, rad/s².
@@ -41,51 +38,20 @@ pub const JOINT_ACCELERATION: f64 = 2.0;
 
 /// Plans and checks the simulated arm's motions.
 pub struct PathValidator {
-    robot: Arc<RobotModel>,
-    checker: ArmCollisionChecker,
-    obstacles: Vec<Obstacle>,
-    /// What each obstacle is, for the messages (`the table`, `wall +x of bin \`source\``).
-    obstacle_names: Vec<String>,
-    collision: CollisionOptions,
+    check: ArmLineCheck,
 }
 
 impl PathValidator {
     /// A validator for `robot` in `scene`: the obstacles are the bins (at rest) and the table.
     pub fn new(robot: Arc<RobotModel>, scene: &Scene) -> PathValidator {
-        let mut obstacles = Vec::new();
-        let mut obstacle_names = Vec::new();
-        for bin in &scene.bins {
-            // `Bin::boxes` lists the floor, then the walls in `BinWall::ALL` order.
-            let parts = std::iter::once("the floor".to_string()).chain(
-                BinWall::ALL
-                    .iter()
-                    .map(|w| format!("wall {}", wall_name(*w))),
-            );
-            for ((pose, half), part) in bin.boxes().into_iter().zip(parts) {
-                obstacles.push(Obstacle::new(pose, half));
-                obstacle_names.push(format!("{part} of bin `{}`", bin.name));
-            }
-        }
-        // The table, lowered by a millimetre: the base link stands on it and must not count
-        // as touching it.
-        let (table, half) = table_box(scene);
-        obstacles.push(Obstacle::new(
-            table * nalgebra::Translation3::new(0.0, 0.0, -TABLE_CLEARANCE),
-            half,
-        ));
-        obstacle_names.push("the table".to_string());
         PathValidator {
-            checker: ArmCollisionChecker::new(&robot),
-            robot,
-            obstacles,
-            obstacle_names,
-            collision: CollisionOptions::with_margin(0.0).excluding(&[TOOL_LINK]),
+            check: ArmLineCheck::new(robot, WorkcellObstacles::of_scene(scene)),
         }
     }
 
     /// The robot model.
     pub fn robot(&self) -> &RobotModel {
-        &self.robot
+        self.check.robot()
     }
 
     /// Plans a straight-line Cartesian motion from `start_joints` through `waypoints` at
@@ -121,7 +87,7 @@ impl PathValidator {
             ..CartesianPathOptions::default()
         };
         let angular_speed = CartesianPathOptions::default().tool_angular_speed;
-        let limits = self.robot.limits();
+        let limits = self.check.robot().limits();
         let mut samples = vec![self.sample_at(0.0, start_joints.to_vec())?];
         for (k, waypoint) in waypoints.iter().enumerate() {
             let q0 = samples
@@ -129,21 +95,9 @@ impl PathValidator {
                 .map(|s| s.joints.clone())
                 .unwrap_or_else(|| start_joints.to_vec());
             let path = self
-                .robot
-                .cartesian_path(&q0, waypoint, &options)
+                .check
+                .segment(&q0, waypoint, &options)
                 .map_err(|e| MotionError::Rejected(format!("segment to waypoint {k}: {e}")))?;
-            path.check_collisions(&self.checker, &self.obstacles, &self.collision)
-                .map_err(|e| {
-                    let reason = match &e {
-                        PathError::Collision { at, collision } => format!(
-                            "{} at {:.0}% of the segment",
-                            self.describe(collision),
-                            at * 100.0
-                        ),
-                        other => other.to_string(),
-                    };
-                    MotionError::Rejected(format!("segment to waypoint {k}: {reason}"))
-                })?;
             for (pose, q) in path.tool_poses.iter().zip(&path.joints).skip(1) {
                 let Some(previous) = samples.last() else {
                     break;
@@ -183,13 +137,13 @@ impl PathValidator {
                 "joint speed scale must be in (0, 1], got {speed_scale}"
             )));
         }
-        let limits = self.robot.limits();
+        let limits = self.check.robot().limits();
         for (k, q) in path.iter().enumerate() {
-            if q.len() != self.robot.dof() {
+            if q.len() != self.check.robot().dof() {
                 return Err(MotionError::Rejected(format!(
                     "joint path point {k} has {} values, the arm has {} joints",
                     q.len(),
-                    self.robot.dof()
+                    self.check.robot().dof()
                 )));
             }
             if let Some((j, (v, l))) = q
@@ -217,20 +171,21 @@ impl PathValidator {
         let duration = trajectory.duration();
         let n = ((duration / JOINT_SAMPLE_PERIOD).ceil() as usize).max(1);
         let prepared = self
-            .checker
-            .prepare(&self.collision)
+            .check
+            .checker()
+            .prepare(self.check.collision_options())
             .map_err(|e| MotionError::Rejected(e.to_string()))?;
         let mut samples = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let t = duration * i as f64 / n as f64;
             let q = trajectory.sample(t);
             let hit = prepared
-                .first_collision(&q, &self.obstacles)
+                .first_collision(&q, self.check.obstacles().obstacles())
                 .map_err(|e| MotionError::Rejected(e.to_string()))?;
             if let Some(hit) = hit {
                 return Err(MotionError::Rejected(format!(
                     "joint motion: {} at {:.0}% of the motion",
-                    self.describe(&hit),
+                    self.check.obstacles().describe(&hit),
                     100.0 * t / duration.max(1e-12)
                 )));
             }
@@ -240,22 +195,10 @@ impl PathValidator {
             .ok_or_else(|| MotionError::Rejected("the path has no samples".into()))
     }
 
-    /// A collision in words: `link \`iiwa_link_7\` hits the table`.
-    fn describe(&self, collision: &LinkCollision) -> String {
-        let what = match &collision.with {
-            Contact::Obstacle(index) => self
-                .obstacle_names
-                .get(*index)
-                .cloned()
-                .unwrap_or_else(|| format!("obstacle {index}")),
-            Contact::Link(other) => format!("link `{other}`"),
-        };
-        format!("link `{}` hits {what}", collision.link)
-    }
-
     fn sample_at(&self, time: f64, joints: Vec<f64>) -> Result<TrajectorySample, MotionError> {
         let base_from_tool = self
-            .robot
+            .check
+            .robot()
             .base_from_tool(&joints)
             .map_err(|e| MotionError::Rejected(e.to_string()))?;
         Ok(TrajectorySample {
@@ -263,16 +206,6 @@ impl PathValidator {
             base_from_tool,
             joints,
         })
-    }
-}
-
-/// A wall's name as files write faces: `+x`, `-x`, `+y`, `-y`.
-fn wall_name(wall: BinWall) -> &'static str {
-    match wall {
-        BinWall::PosX => "+x",
-        BinWall::NegX => "-x",
-        BinWall::PosY => "+y",
-        BinWall::NegY => "-y",
     }
 }
 

@@ -31,8 +31,8 @@ use crate::scene_validation::validate_scene;
 use crate::sim_error::SimError;
 use crate::sim_object::SimObject;
 use crate::suction_cup::SuctionCup;
-use crate::table_box::table_box;
 use crate::tool_motion::ToolMotion;
+use tightpack_workcell::scene::table_box;
 
 /// rapier's length unit: the size of a typical object, metres. rapier scales its contact slop
 /// (0.5 % of it) and prediction distance (2 %) by it; at the default of 1 m a soap bar could

@@ -22,6 +22,7 @@
 //! - Timing: [`JointTrajectory`] (trapezoidal rest-to-rest, or timed Cartesian samples).
 
 mod arm_collision;
+mod arm_line_check;
 mod cartesian_path;
 mod forward_kinematics;
 mod inverse_kinematics;
@@ -40,6 +41,9 @@ mod urdf_loading;
 pub use arm_collision::{
     ArmCollisionChecker, CollisionOptions, Contact, LinkCollision, PreparedCheck,
     SELF_COLLISION_LINK_GAP,
+};
+pub use arm_line_check::{
+    ArmLineCheck, PLANNING_SPEED, TABLE_CLEARANCE, TOOL_BODY_LINK, WorkcellObstacles,
 };
 pub use cartesian_path::{CartesianPath, CartesianPathOptions};
 pub use forward_kinematics::manipulability_of;

@@ -9,6 +9,7 @@ mod camera_spec;
 // `scene/scene.rs` holds `Scene` itself, named after its type like the other files here.
 #[allow(clippy::module_inception)]
 mod scene;
+mod table;
 
 pub use bin::{Bin, BinWall, WallCompliance};
 pub use camera_model::CameraModel;
@@ -16,3 +17,4 @@ pub use camera_spec::{CameraSpec, DepthNoise};
 pub use scene::{
     FaultInjection, ObjectSpawn, PhysicsSpec, PointLight, RobotSpec, Scene, SuctionSpec, TargetSpec,
 };
+pub use table::{TABLE_MARGIN, TABLE_THICKNESS, table_box};

@@ -1,8 +1,9 @@
 //! The table the robot and the bins stand on, as one box.
 
 use nalgebra::Vector3;
-use tightpack_workcell::Pose;
-use tightpack_workcell::scene::Scene;
+
+use super::Scene;
+use crate::Pose;
 
 /// Thickness of the table top, metres.
 pub const TABLE_THICKNESS: f64 = 0.05;
@@ -34,11 +35,10 @@ pub fn table_box(scene: &Scene) -> (Pose, Vector3<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference_scene::reference_scene;
 
     #[test]
     fn the_table_is_under_the_base_and_every_bin() {
-        let scene = reference_scene(0);
+        let scene = Scene::default_embedded();
         let (pose, half) = table_box(&scene);
         assert!((pose.translation.z + half.z - scene.table_height).abs() < 1e-12);
         for p in [nalgebra::Point3::origin()]
