@@ -1,12 +1,15 @@
 //! `Topple`: Algorithm 1 with the object on the cup.
 
+use std::sync::Arc;
 use tightpack_bt::{
     BuildError, Input, NodeError, NodeSpec, Output, Port, PortBinder, PortDirection, PortType,
     StatefulAction, Status, TickContext,
 };
+
 use tightpack_workcell::hardware::Workcell;
 use tightpack_workcell::motion_sequence::MotionSequence;
 use tightpack_workcell::nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
+use tightpack_workcell::robot::{ArmLineCheck, RobotModel, WorkcellObstacles};
 use tightpack_workcell::{FaceAxis, ObjectEstimate, PointCloud, Pose};
 
 use crate::{
@@ -45,6 +48,7 @@ pub struct Topple {
     reason: Output<String>,
     detail: Output<String>,
     sequence: Option<MotionSequence>,
+    line_check: Option<ArmLineCheck>,
 }
 
 /// The wrist turns about the vertical tried before a topple, degrees (0 first: no turn).
@@ -166,6 +170,7 @@ impl NodeSpec for Topple {
             reason: ports.output("reason")?,
             detail: ports.output("detail")?,
             sequence: None,
+            line_check: None,
         })
     }
 }
@@ -258,12 +263,60 @@ impl StatefulAction for Topple {
             ..TopplingPlaneParams::default()
         };
         let object_from_tool = held.inverse() * tool;
-        let mut best: Option<(ToppleGeometry, TopplingPlane, Pose)> = None;
-        let mut last_error = None;
-        for direction in [toward, -toward] {
-            if best.is_some() {
-                break;
+        let params = ToppleParams {
+            epsilon: self.epsilon.get(ctx)?,
+            ..ToppleParams::default()
+        };
+        if self.line_check.is_none() {
+            // Built once: the robot model of the scene's URDF among the workcell's bins.
+            let urdf = scene
+                .robot
+                .urdf_text()
+                .map_err(|e| NodeError::new(format!("the robot model: {e}")))?;
+            let robot = RobotModel::from_urdf_str(&urdf)
+                .map_err(|e| NodeError::new(format!("the robot model: {e}")))?;
+            self.line_check = Some(ArmLineCheck::new(
+                Arc::new(robot),
+                WorkcellObstacles::of_scene(scene),
+            ));
+        }
+        let joints = workcell
+            .arm
+            .lock()
+            .map_err(|_| NodeError::new("the arm is unusable"))?
+            .joint_positions();
+        // Every free patch of a direction and wrist turn is a candidate, best score first; the
+        // first whose motion the arm can execute is taken (a tip tilts the wrist by up to
+        // atan(s / z), 63° onto a soap bar's narrow face, and near a wall or at the edge of
+        // the reach the best patch's arc may be one the arm refuses). The tipping direction
+        // toward the bin's centre is searched first (the arm's reach is best there), then the
+        // opposite one, then along the bin's long and short sides (a tilted wrist swings its
+        // flange 13.5 cm back from the cup: across a 24 cm bin it meets a wall).
+        let axes = bin.base_from_bin.rotation;
+        let along = |v: Vector3<f64>| {
+            let w = axes * v;
+            Vector2::new(w.x, w.y)
+        };
+        let (long, short) = if bin.inner_size.y >= bin.inner_size.x {
+            (along(Vector3::y()), along(Vector3::x()))
+        } else {
+            (along(Vector3::x()), along(Vector3::y()))
+        };
+        let mut directions: Vec<Vector2<f64>> = Vec::new();
+        for d in [toward, -toward, long, -long, short, -short] {
+            // Directions within 20° of one already listed add nothing.
+            if directions
+                .iter()
+                .all(|e| e.dot(&d) < 20f64.to_radians().cos())
+            {
+                directions.push(d);
             }
+        }
+        let mut last_error = None;
+        let mut refused: Vec<String> = Vec::new();
+        let mut chosen = None;
+        for direction in directions {
+            let mut candidates: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
             for turn in TURNS_DEG.map(f64::to_radians) {
                 let turned = Pose::from_parts(
                     held.translation,
@@ -287,27 +340,47 @@ impl StatefulAction for Topple {
                 match found {
                     Ok(mut p) => {
                         p.score += TURN_COST * turn.abs();
-                        if best.as_ref().is_none_or(|(_, b, _)| p.score < b.score) {
-                            best = Some((geometry, p, turned));
-                        }
+                        candidates.push((geometry, p, turned));
                     }
                     Err(e) => last_error = Some(e),
                 }
             }
+            candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
+            for (geometry, patch, turned) in candidates {
+                let tool = turned * object_from_tool;
+                let plan = match topple_plan(&geometry, &turned, &tool, &patch, &params) {
+                    Ok(p) => p,
+                    Err(e) => return self.fail(ctx, topple_reason(&e), e),
+                };
+                let Some(check) = self.line_check.as_ref() else {
+                    break;
+                };
+                match check.line_through(&joints, &plan.waypoints()) {
+                    Ok(_) => {
+                        chosen = Some(plan);
+                        break;
+                    }
+                    Err(e) => refused.push(e),
+                }
+            }
+            if chosen.is_some() {
+                break;
+            }
         }
-        let (geometry, patch, held) = match (best, last_error) {
-            (Some(found), _) => found,
-            (None, Some(e)) => return self.fail(ctx, topple_reason(&e), e),
-            (None, None) => return self.fail(ctx, "no_free_patch", "no toppling direction"),
-        };
-        let params = ToppleParams {
-            epsilon: self.epsilon.get(ctx)?,
-            ..ToppleParams::default()
-        };
-        let tool = held * object_from_tool;
-        let plan = match topple_plan(&geometry, &held, &tool, &patch, &params) {
-            Ok(p) => p,
-            Err(e) => return self.fail(ctx, topple_reason(&e), e),
+        let plan = match (chosen, refused.first(), last_error) {
+            (Some(plan), _, _) => plan,
+            (None, Some(first), _) => {
+                let detail = format!(
+                    "the arm can execute none of the {} toppling motions over free patches \
+                     (the best: {first})",
+                    refused.len()
+                );
+                return self.fail(ctx, "rejected", detail);
+            }
+            (None, None, Some(e)) => return self.fail(ctx, topple_reason(&e), e),
+            (None, None, None) => {
+                return self.fail(ctx, "no_free_patch", "no toppling direction");
+            }
         };
         let speeds = ToppleSpeeds {
             transit: scene.robot.cartesian_speed,
