@@ -51,6 +51,11 @@ pub struct Topple {
     line_check: Option<ArmLineCheck>,
 }
 
+/// How many candidate motions the arm may refuse before the topple gives up: each check plans
+/// the whole motion (a dozen tool lines), and where a wall or the reach rules out the tilt,
+/// it rules out the neighbouring patches as well.
+const MAX_REFUSED_MOTIONS: usize = 8;
+
 /// The wrist turns about the vertical tried before a topple, degrees (0 first: no turn).
 const TURNS_DEG: [f64; 7] = [0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0];
 
@@ -316,6 +321,9 @@ impl StatefulAction for Topple {
         let mut refused: Vec<String> = Vec::new();
         let mut chosen = None;
         for direction in directions {
+            if refused.len() >= MAX_REFUSED_MOTIONS {
+                break;
+            }
             let mut candidates: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
             for turn in TURNS_DEG.map(f64::to_radians) {
                 let turned = Pose::from_parts(
@@ -347,6 +355,9 @@ impl StatefulAction for Topple {
             }
             candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
             for (geometry, patch, turned) in candidates {
+                if refused.len() >= MAX_REFUSED_MOTIONS {
+                    break;
+                }
                 let tool = turned * object_from_tool;
                 let plan = match topple_plan(&geometry, &turned, &tool, &patch, &params) {
                     Ok(p) => p,
