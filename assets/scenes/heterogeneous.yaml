@@ -30,9 +30,9 @@ suction:
 
 bins:
   - name: source
-    # The default scene's source bin.
+    # The default scene's source bin (24 x 40 cm: room beside the pile to topple).
     pose: {position: [0.4763, -0.275, 0.005], yaw: -30 deg}
-    inner_size: [0.24, 0.3, 0.12]
+    inner_size: [0.24, 0.40, 0.12]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target_soap
@@ -43,10 +43,11 @@ bins:
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target_toothpaste
     # 3 toothpaste boxes side by side on their wide face (3 x 45 mm by 190 mm), 2 mm of
-    # clearance per box across and 6 mm along; the third bin, 80 degrees round from x, is still
+    # clearance per box across and 1 cm at each end (as the toothpaste demo: the in-hand yaw
+    # error moves the ends of a long box); the third bin, 80 degrees round from x, is still
     # inside the 40-70 cm annulus of top-down picks.
     pose: {position: [0.0955, 0.5416, 0.005], yaw: 80 deg}
-    inner_size: [0.141, 0.196, 0.08]
+    inner_size: [0.141, 0.21, 0.08]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
 

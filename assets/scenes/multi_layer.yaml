@@ -30,9 +30,9 @@ suction:
 
 bins:
   - name: source
-    # The default scene's source bin.
+    # The default scene's source bin (24 x 40 cm: room beside the pile to topple).
     pose: {position: [0.4763, -0.275, 0.005], yaw: -30 deg}
-    inner_size: [0.24, 0.3, 0.12]
+    inner_size: [0.24, 0.40, 0.12]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target

@@ -29,16 +29,20 @@ suction:
 
 bins:
   - name: source
-    # The default scene's source bin.
+    # The default scene's source bin (24 x 40 cm: toppling a 19 cm box needs a free strip of
+    # 8 x 19 cm beside the pile).
     pose: {position: [0.4763, -0.275, 0.005], yaw: -30 deg}
-    inner_size: [0.24, 0.3, 0.12]
+    inner_size: [0.24, 0.40, 0.12]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target
     # 4 boxes side by side on their wide face (4 x 45 mm by 190 mm), 1.5 mm of clearance per
-    # box across and 6 mm along.
+    # box across and 1 cm at each end. The paper does not make this demonstration a tight
+    # one, and along a 19 cm box the in-hand yaw error counts: turned by 2° its ends reach
+    # 3.3 mm further (with 3 mm at each end the first box met the rim on its way down).
+    # Under 190 mm across, so the boxes lie only one way.
     pose: {position: [0.4763, 0.275, 0.005], yaw: 30 deg}
-    inner_size: [0.186, 0.196, 0.08]
+    inner_size: [0.186, 0.21, 0.08]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
 
