@@ -45,6 +45,7 @@ fn metrics(
         failed_picks: 1,
         topples: 3,
         pushes: transferred as u32,
+        push_collisions: 0,
         corrections: 4,
         sim_time_s: 100.0,
         wall_time_s: 2.0,

@@ -64,6 +64,8 @@ pub struct EpisodeMetrics {
     pub topples: u32,
     /// Push actions (adaptive, constant, tight push-place).
     pub pushes: u32,
+    /// Pushes whose object met something on its way down to the pre-push pose.
+    pub push_collisions: u32,
     /// Fine-correction actions.
     pub corrections: u32,
     /// Simulated (world) time of the episode, seconds.
@@ -218,6 +220,7 @@ pub fn episode_metrics(
         failed_picks: counters.failed_picks,
         topples: counters.topples,
         pushes: counters.pushes,
+        push_collisions: counters.push_collisions,
         corrections: counters.corrections,
         sim_time_s,
         wall_time_s,

@@ -38,6 +38,9 @@ pub struct RecordMetrics {
     pub topples: u32,
     /// Pushes.
     pub pushes: u32,
+    /// Pushes that collided on the way down (absent from records written before it existed).
+    #[serde(default)]
+    pub push_collisions: u32,
     /// Fine corrections.
     pub corrections: u32,
     /// World time, seconds.

@@ -97,13 +97,13 @@ pub fn report_markdown(
     );
     let _ = writeln!(
         out,
-        "| variant | noise | n | err | success | transferred | vol. error | ADI mm | R@5mm | R@10mm | R@20mm | picks/transfer | topples | corrections | corr./transfer | pushes | sim s | wall s |"
+        "| variant | noise | n | err | success | transferred | vol. error | ADI mm | R@5mm | R@10mm | R@20mm | picks/transfer | topples | corrections | corr./transfer | pushes | collision-free pushes | sim s | wall s |"
     );
-    let _ = writeln!(out, "|{}", "---|".repeat(18));
+    let _ = writeln!(out, "|{}", "---|".repeat(19));
     for r in &summary.rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} ± {} | {} | {} | {} | {} | {} | {:.2} ± {:.2} | {:.2} ± {:.2} | {} | {:.1} | {:.0} | {:.1} |",
+            "| {} | {} | {} | {} | {} | {} | {} ± {} | {} | {} | {} | {} | {} | {:.2} ± {:.2} | {:.2} ± {:.2} | {} | {:.1} | {} | {:.0} | {:.1} |",
             r.variant,
             r.noise,
             r.n,
@@ -123,11 +123,15 @@ pub fn report_markdown(
             r.corrections.1,
             opt(r.corrections_per_transfer, 2),
             r.pushes_mean,
+            opt(r.collision_free_pushes.map(|v| 100.0 * v), 0),
             r.sim_time_s_mean,
             r.wall_time_s_mean,
         );
     }
-    let _ = writeln!(out, "\nRecall columns are percentages.\n");
+    let _ = writeln!(
+        out,
+        "\nRecall and collision-free push columns are percentages.\n"
+    );
     let causes = failure_causes(records);
     if !causes.is_empty() {
         let _ = writeln!(

@@ -13,7 +13,8 @@ use super::{EpisodeRecord, Sweep};
 pub const SUMMARY_HEADER: &str = "variant,noise,parameter,n,errors,success_fraction,\
 transferred_fraction,volumetric_error_mean,volumetric_error_sd,adi_mean_mm,recall_5mm,\
 recall_10mm,recall_20mm,picks_per_transfer,topples_mean,topples_sd,corrections_mean,\
-corrections_sd,corrections_per_transfer,pushes_mean,sim_time_s_mean,wall_time_s_mean";
+corrections_sd,corrections_per_transfer,pushes_mean,sim_time_s_mean,wall_time_s_mean,\
+collision_free_pushes";
 
 /// The statistics of one variant at one noise level.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +51,9 @@ pub struct SummaryRow {
     pub corrections_per_transfer: Option<f64>,
     /// Mean pushes per episode.
     pub pushes_mean: f64,
+    /// Pooled fraction of pushes whose object reached the pre-push pose without meeting
+    /// anything (the paper's ε study: below the noise the pre-push pose collides).
+    pub collision_free_pushes: Option<f64>,
     /// Mean simulated time, seconds.
     pub sim_time_s_mean: f64,
     /// Mean wall time, seconds.
@@ -120,7 +124,7 @@ impl Summary {
         for r in &self.rows {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{},{:.3},{:.2},{:.2}",
+                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{},{:.3},{:.2},{:.2},{}",
                 r.variant,
                 r.noise,
                 r.parameter.map_or(String::new(), |p| format!("{p}")),
@@ -143,6 +147,7 @@ impl Summary {
                 r.pushes_mean,
                 r.sim_time_s_mean,
                 r.wall_time_s_mean,
+                opt(r.collision_free_pushes),
             );
         }
         out
@@ -215,6 +220,11 @@ fn summary_row(
         corrections: mean_sd(&per(&|m| m.corrections as f64)),
         corrections_per_transfer: ratio(ran.iter().map(|m| m.corrections as f64).sum()),
         pushes_mean: mean_sd(&per(&|m| m.pushes as f64)).0,
+        collision_free_pushes: {
+            let pushes: u32 = ran.iter().map(|m| m.pushes).sum();
+            let collided: u32 = ran.iter().map(|m| m.push_collisions).sum();
+            (pushes > 0).then(|| 1.0 - f64::from(collided) / f64::from(pushes))
+        },
         sim_time_s_mean: mean_sd(&per(&|m| m.sim_time_s)).0,
         wall_time_s_mean: mean_sd(&per(&|m| m.wall_time_s)).0,
     }

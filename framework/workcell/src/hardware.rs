@@ -190,6 +190,9 @@ pub struct PackingCounters {
     pub topples: u32,
     /// Push actions (adaptive, constant and tight push-place).
     pub pushes: u32,
+    /// Pushes whose object met something on its way down to the pre-push pose (the paper's
+    /// failure of an expansion `ε` below the noise: the pre-push pose collides).
+    pub push_collisions: u32,
     /// Fine-correction actions.
     pub corrections: u32,
     /// Objects released in a target bin.

@@ -14,6 +14,8 @@ pub struct MotionSequence {
     active: Option<(usize, f64)>,
     /// Tool pose at the end of each finished move, by step index.
     ends: Vec<Option<Pose>>,
+    /// Why the sequence failed, once it has.
+    failure: Option<FailureKind>,
 }
 
 impl MotionSequence {
@@ -25,7 +27,13 @@ impl MotionSequence {
             next: 0,
             active: None,
             ends: vec![None; n],
+            failure: None,
         }
+    }
+
+    /// Why the sequence failed, once [`MotionSequence::tick`] has reported a failure.
+    pub fn failure(&self) -> Option<FailureKind> {
+        self.failure
     }
 
     /// The tool pose at the end of the move labelled `label` (the last such move), once done.
@@ -261,6 +269,7 @@ impl MotionSequence {
             SequenceStatus::Running => Ok(tightpack_bt::Status::Running),
             SequenceStatus::Done => Ok(tightpack_bt::Status::Success),
             SequenceStatus::Failed(failure) => {
+                self.failure = Some(failure.kind);
                 ctx.explain_failure(failure.kind.name(), &failure.to_string());
                 reason.set(ctx, failure.kind.name().to_string())?;
                 detail.set(ctx, failure.to_string())?;

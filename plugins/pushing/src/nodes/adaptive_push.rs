@@ -9,7 +9,7 @@ use tightpack_workcell::{ObjectEstimate, PointCloud, Pose};
 
 use super::workcell_access::{
     HeldPlacement, HeldPlacementPorts, bin_cloud, cloud_type, count, fail, held_placement,
-    object_type, optional, pose_type, push_obstacles, push_reason, workcell,
+    object_type, optional, pose_type, push_obstacles, push_reason, tick_push, workcell,
 };
 use crate::{AdaptivePushParams, PushMotion, PushSpeeds, adaptive_push, push_steps};
 
@@ -206,14 +206,7 @@ impl StatefulAction for AdaptivePush {
     }
 
     fn on_running(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
-        let Some(sequence) = self.sequence.as_mut() else {
-            return Ok(Status::Failure);
-        };
-        let status = sequence.tick(ctx, &self.reason, &self.detail)?;
-        if status == Status::Success {
-            count(workcell(ctx)?, |c| c.transfers += 1);
-        }
-        Ok(status)
+        tick_push(self.sequence.as_mut(), ctx, &self.reason, &self.detail)
     }
 
     fn on_halted(&mut self, ctx: &mut TickContext<'_>) {

@@ -10,7 +10,8 @@ use tightpack_workcell::{ObjectEstimate, Pose};
 
 use super::adaptive_push::common_ports;
 use super::workcell_access::{
-    HeldPlacement, HeldPlacementPorts, count, fail, held_placement, push_reason, workcell,
+    HeldPlacement, HeldPlacementPorts, count, fail, held_placement, push_reason, tick_push,
+    workcell,
 };
 use crate::{PushMotion, PushSpeeds, constant_push, push_steps, vertical_extent};
 
@@ -128,14 +129,7 @@ impl StatefulAction for ConstantPush {
     }
 
     fn on_running(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
-        let Some(sequence) = self.sequence.as_mut() else {
-            return Ok(Status::Failure);
-        };
-        let status = sequence.tick(ctx, &self.reason, &self.detail)?;
-        if status == Status::Success {
-            count(workcell(ctx)?, |c| c.transfers += 1);
-        }
-        Ok(status)
+        tick_push(self.sequence.as_mut(), ctx, &self.reason, &self.detail)
     }
 
     fn on_halted(&mut self, ctx: &mut TickContext<'_>) {

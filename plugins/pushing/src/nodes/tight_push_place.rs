@@ -10,7 +10,7 @@ use tightpack_workcell::{ObjectEstimate, PointCloud, Pose};
 use super::adaptive_push::common_ports;
 use super::workcell_access::{
     HeldPlacement, HeldPlacementPorts, bin_cloud, count, fail, held_placement, optional,
-    push_reason, without_held, workcell,
+    push_reason, tick_push, without_held, workcell,
 };
 use crate::{
     AdaptivePushParams, PushSpeeds, TightPushPlaceParams, tight_push_place, tight_push_place_steps,
@@ -151,14 +151,7 @@ impl StatefulAction for TightPushPlace {
     }
 
     fn on_running(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
-        let Some(sequence) = self.sequence.as_mut() else {
-            return Ok(Status::Failure);
-        };
-        let status = sequence.tick(ctx, &self.reason, &self.detail)?;
-        if status == Status::Success {
-            count(workcell(ctx)?, |c| c.transfers += 1);
-        }
-        Ok(status)
+        tick_push(self.sequence.as_mut(), ctx, &self.reason, &self.detail)
     }
 
     fn on_halted(&mut self, ctx: &mut TickContext<'_>) {

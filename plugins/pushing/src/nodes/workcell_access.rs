@@ -3,6 +3,7 @@
 
 use tightpack_bt::{Input, NodeError, Output, PortType, Status, TickContext};
 use tightpack_workcell::hardware::{PackingCounters, Workcell};
+use tightpack_workcell::motion_sequence::{FailureKind, MotionSequence};
 use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::scene::Bin;
 use tightpack_workcell::{CuboidModel, ObjectEstimate, PointCloud, Pose};
@@ -250,6 +251,28 @@ pub fn count(workcell: &Workcell, change: impl FnOnce(&mut PackingCounters)) {
     if let Ok(mut counters) = workcell.counters.lock() {
         change(&mut counters);
     }
+}
+
+/// Polls a push node's motion: a success is a transfer (the object is let go in the target
+/// bin), a failure named `collision` a push whose object met something on the way down.
+pub fn tick_push(
+    sequence: Option<&mut MotionSequence>,
+    ctx: &mut TickContext<'_>,
+    reason: &Output<String>,
+    detail: &Output<String>,
+) -> Result<Status, NodeError> {
+    let Some(sequence) = sequence else {
+        return Ok(Status::Failure);
+    };
+    let status = sequence.tick(ctx, reason, detail)?;
+    match status {
+        Status::Success => count(workcell(ctx)?, |c| c.transfers += 1),
+        Status::Failure if sequence.failure() == Some(FailureKind::Collision) => {
+            count(workcell(ctx)?, |c| c.push_collisions += 1)
+        }
+        _ => {}
+    }
+    Ok(status)
 }
 
 /// What every push node starts from: the model and bin being packed, the held object's offset
