@@ -30,13 +30,15 @@ trees:
                   h_fraction: "{@push_h_fraction}"
                   reason: "{reason}"
                   detail: "{detail}"
-              # red edge "no collision-free pre-push pose" (the plan failed before the arm
-              # moved; the object still hangs over its target): the last cell of a row,
-              # whose only free room is the few millimetres to the walls. Tight push-place
-              # (Algorithm 3) comes in above the neighbours and leans on the compliant walls.
+              # red edge "no clearance" (no pre-push pose, but the target's cell is free; the
+              # plan failed before the arm moved and the object still hangs over its target):
+              # the last cell of a row, whose only room is the few millimetres to the walls.
+              # Tight push-place (Algorithm 3) comes in above the neighbours and leans on the
+              # compliant walls. A cell a misplaced object reaches into (`no_room`) is not
+              # forced: that would push the object onto its neighbour.
               - Sequence:
                   children:
-                    - ScriptCondition: { code: "reason == 'no_room' || reason == 'max_iterations' || reason == 'push_too_long'" }
+                    - ScriptCondition: { code: "reason == 'no_clearance'" }
                     - TightPushPlace:
                         target: "{target}"
                         cloud: "{target_cloud}"

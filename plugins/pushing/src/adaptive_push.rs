@@ -157,7 +157,44 @@ pub fn adaptive_push(
                 .as_ref()
                 .map_or(params.max_iterations, |p| p.iterations),
         }),
-        None => walked,
+        None => walked.map_err(|e| no_clearance_if_free(e, cloud, &raised, model, params)),
+    }
+}
+
+/// How far points may reach into the target's footprint, metres, and the cell still count as
+/// free: the depth noise of a neighbour's side face at the cell's edge, a neighbour placed a
+/// millimetre over the line. Under pose noise a misplaced neighbour reaches centimetres in.
+pub const CELL_INTRUSION: f64 = 0.002;
+
+/// A failure to find a pre-push pose becomes [`PushError::NoClearance`] when the target's own
+/// footprint (shrunk by [`CELL_INTRUSION`]) holds no point: the cell is free and only the room
+/// for the margin is missing. A cell that a misplaced object reaches into stays `NoRoom`.
+fn no_clearance_if_free(
+    error: PushError,
+    cloud: &[Point3<f64>],
+    raised: &Pose,
+    model: &CuboidModel,
+    params: &AdaptivePushParams,
+) -> PushError {
+    if !matches!(
+        error,
+        PushError::NoRoom { .. } | PushError::MaxIterations { .. } | PushError::PushTooLong { .. }
+    ) {
+        return error;
+    }
+    let cell = PushBox::new(
+        model,
+        raised,
+        -CELL_INTRUSION,
+        params.floor_tolerance,
+        params.clear_above,
+    );
+    if cell.intersect(cloud).is_empty() {
+        PushError::NoClearance {
+            cause: error.to_string(),
+        }
+    } else {
+        error
     }
 }
 

@@ -40,6 +40,17 @@ pub enum PushError {
         /// The wall's largest deflection, metres.
         allowed: f64,
     },
+    /// No pre-push pose fits, yet nothing stands more than [`crate::CELL_INTRUSION`] inside the
+    /// target's own footprint: the cell is free but for its edges, and what is missing is the
+    /// room around it for the margin (walls and neighbours at its edges), the container case
+    /// of Algorithm 3.
+    #[error(
+        "no clearance around the target: its cell is free, but no pre-push pose with a margin fits ({cause})"
+    )]
+    NoClearance {
+        /// Why the adaptive push found no pose, in its own words.
+        cause: String,
+    },
     /// A parameter is out of range.
     #[error("invalid push parameter: {0}")]
     InvalidParameter(String),

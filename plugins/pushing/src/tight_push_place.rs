@@ -186,7 +186,33 @@ mod tests {
         let model = soap();
         let (scene, target) = tight_scene();
         let cloud = scene.cloud(&model);
-        assert!(adaptive_push(&cloud, &target, &model, &params().push).is_err());
+        // Two neighbours reach 4 and 6 mm into the cell: no room, not merely no clearance.
+        let err = adaptive_push(&cloud, &target, &model, &params().push).expect_err("no room");
+        assert!(matches!(err, PushError::NoRoom { .. }), "{err}");
+    }
+
+    /// The same bin with every neighbour on its target: the last cell is free and only the
+    /// room for the margin is missing, which the adaptive push reports as `NoClearance` (the
+    /// packing tree's cue for tight push-place).
+    #[test]
+    fn a_free_last_cell_without_room_around_it_is_no_clearance() {
+        let model = soap();
+        let targets = SyntheticBin::grid_targets(&model);
+        let bin = SyntheticBin {
+            hx: 0.135,
+            hy: 0.09,
+            wall: 0.06,
+            objects: targets.iter().take(8).copied().collect(),
+        };
+        let cloud = bin.cloud(&model);
+        let err =
+            adaptive_push(&cloud, &targets[8], &model, &params().push).expect_err("no clearance");
+        assert!(matches!(err, PushError::NoClearance { .. }), "{err}");
+        assert!(
+            err.to_string()
+                .starts_with("no clearance around the target: its cell is free"),
+            "{err}"
+        );
     }
 
     #[test]

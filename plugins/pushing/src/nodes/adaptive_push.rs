@@ -19,8 +19,9 @@ use crate::{AdaptivePushParams, PushMotion, PushSpeeds, adaptive_push, push_step
 ///
 /// - **Success**: the object was pushed to its target and let go; counted as a push and a
 ///   transfer.
-/// - **Failure**: `reason` is `no_room`, `max_iterations` or `push_too_long` (no pre-push
-///   pose), `collision` (the descent met a neighbour: `epsilon` below the real error),
+/// - **Failure**: `reason` is `no_clearance` (no pre-push pose, but the target's cell is free:
+///   only the room around it is missing, see `TightPushPlace`), `no_room`, `max_iterations` or
+///   `push_too_long` (no pre-push pose), `collision` (the descent met a neighbour: `epsilon` below the real error),
 ///   `lost_object`, `still_attached`, `rejected` or `hardware`.
 /// - **Running**: while the arm moves.
 ///

@@ -23,7 +23,7 @@ use crate::{
 ///
 /// - **Success**: placed and let go; counted as a push and a transfer.
 /// - **Failure**: `reason` is `wall_too_stiff` (the walls cannot give the room needed),
-///   `no_room`, `max_iterations`, `push_too_long`, `collision`, `lost_object`,
+///   `no_clearance`, `no_room`, `max_iterations`, `push_too_long`, `collision`, `lost_object`,
 ///   `still_attached`, `rejected` or `hardware`.
 /// - **Running**: while the arm moves.
 ///

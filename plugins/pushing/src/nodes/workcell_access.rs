@@ -225,6 +225,7 @@ pub fn push_reason(error: &PushError) -> &'static str {
     match error {
         PushError::MaxIterations { .. } => "max_iterations",
         PushError::NoRoom { .. } => "no_room",
+        PushError::NoClearance { .. } => "no_clearance",
         PushError::PushTooLong { .. } => "push_too_long",
         PushError::WallTooStiff { .. } => "wall_too_stiff",
         PushError::InvalidParameter(_) => "invalid_parameter",
