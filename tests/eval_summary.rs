@@ -111,6 +111,26 @@ fn summary_pools_objects_and_averages_episodes() {
     assert_eq!(empty.success_fraction, 0.0);
 }
 
+/// Collision-free pushes are pooled over the group's pushes, not averaged over episodes.
+#[test]
+fn collision_free_pushes_pool_every_push_of_the_group() {
+    let sweep = sweep(2);
+    let with = |pushes: u32, collided: u32| {
+        let mut m = metrics(9, 9, 0.1, 1.0, 1.0);
+        m.pushes = pushes;
+        m.push_collisions = collided;
+        m
+    };
+    let records = vec![
+        record(0, "V1", "high", 0, Some(with(9, 3))),
+        record(1, "V1", "high", 1, Some(with(3, 0))),
+    ];
+    let summary = Summary::of(&sweep, &records);
+    let r = &summary.rows[0];
+    // 3 of 12 pushes met something: 75 % (the episode mean would be 83 %).
+    assert!((r.collision_free_pushes.unwrap_or(f64::NAN) - 0.75).abs() < 1e-12);
+}
+
 #[test]
 fn csv_has_the_documented_header_and_one_line_per_group() {
     let sweep = sweep(1);
@@ -125,7 +145,7 @@ fn csv_has_the_documented_header_and_one_line_per_group() {
         "variant,noise,parameter,n,errors,success_fraction,transferred_fraction,\
 volumetric_error_mean,volumetric_error_sd,adi_mean_mm,recall_5mm,recall_10mm,recall_20mm,\
 picks_per_transfer,topples_mean,topples_sd,corrections_mean,corrections_sd,\
-corrections_per_transfer,pushes_mean,sim_time_s_mean,wall_time_s_mean"
+corrections_per_transfer,pushes_mean,sim_time_s_mean,wall_time_s_mean,collision_free_pushes"
     );
     assert_eq!(lines[0], SUMMARY_HEADER);
     assert_eq!(lines.len(), 3);
@@ -142,6 +162,9 @@ corrections_per_transfer,pushes_mean,sim_time_s_mean,wall_time_s_mean"
         "{}",
         lines[2]
     );
+    // Every push of the V1 row reached its pre-push pose; V5 pushed nothing (an empty cell).
+    assert!(lines[1].ends_with(",1.0000"), "{}", lines[1]);
+    assert!(lines[2].ends_with(','), "{}", lines[2]);
     let columns = SUMMARY_HEADER.split(',').count();
     assert!(lines.iter().all(|l| l.split(',').count() == columns));
 }
