@@ -7,6 +7,7 @@
 //! - [`get_offset`]: `θ = atan(s/z)`, `Δx`, `Δz` of the paper.
 //! - [`fit_support_plane`] and [`get_toppling_plane`]: `GetTopplingPlane` over a bin's cloud.
 //! - [`topple_geometry`] and [`topple_plan`]: the tool waypoints of the maneuver (`Π`).
+//! - [`choose_topple`] over [`tipping_directions`]: the best candidate the arm can execute.
 //!
 //! - [`topple_steps`]: the arm and suction steps the `Topple` node runs.
 //!
@@ -18,6 +19,7 @@ mod get_offset;
 mod held_object_filter;
 pub mod nodes;
 mod support_plane;
+mod topple_choice;
 mod topple_error;
 mod topple_plan;
 mod topple_steps;
@@ -27,6 +29,9 @@ pub use get_offset::{ToppleOffset, get_offset};
 pub use held_object_filter::without_held_object;
 pub use support_plane::{
     SupportPlane, SupportPlaneParams, fit_plane_least_squares, fit_support_plane,
+};
+pub use topple_choice::{
+    MAX_REFUSED_MOTIONS, TURN_COST, TURNS_DEG, ToppleRequest, choose_topple, tipping_directions,
 };
 pub use topple_error::ToppleError;
 pub use topple_plan::{

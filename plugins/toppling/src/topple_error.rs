@@ -23,6 +23,19 @@ pub enum ToppleError {
         /// The face class (`x`, `y` or `z`).
         face: &'static str,
     },
+    /// Free patches were found, but the arm can execute the motion over none of those tried.
+    #[error(
+        "the arm can execute none of the {refused} toppling motions over free patches (the best: {best})"
+    )]
+    Refused {
+        /// Candidate motions tried and refused.
+        refused: usize,
+        /// Why the best-scored one was refused.
+        best: String,
+    },
+    /// No tipping direction was given to try.
+    #[error("no tipping direction to try")]
+    NoDirection,
     /// The model has a non-positive or non-finite size.
     #[error("object model `{model}` has an invalid size")]
     InvalidModel {

@@ -8,14 +8,13 @@ use tightpack_bt::{
 
 use tightpack_workcell::hardware::Workcell;
 use tightpack_workcell::motion_sequence::MotionSequence;
-use tightpack_workcell::nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
+use tightpack_workcell::nalgebra::Point3;
 use tightpack_workcell::robot::{ArmLineCheck, RobotModel, WorkcellObstacles};
 use tightpack_workcell::{FaceAxis, ObjectEstimate, PointCloud, Pose};
 
 use crate::{
-    ToppleError, ToppleGeometry, ToppleParams, ToppleSpeeds, TopplingPlane, TopplingPlaneParams,
-    get_toppling_plane, needs_topple, topple_geometry, topple_plan, topple_steps,
-    without_held_object,
+    ToppleError, ToppleParams, ToppleRequest, ToppleSpeeds, TopplingPlaneParams, choose_topple,
+    needs_topple, tipping_directions, topple_steps, without_held_object,
 };
 
 /// Reorients the held object (Algorithm 1): finds a free patch of the bin's support plane,
@@ -51,17 +50,6 @@ pub struct Topple {
     line_check: Option<ArmLineCheck>,
 }
 
-/// How many candidate motions the arm may refuse before the topple gives up: each check plans
-/// the whole motion (a dozen tool lines), and where a wall or the reach rules out the tilt,
-/// it rules out the neighbouring patches as well.
-const MAX_REFUSED_MOTIONS: usize = 8;
-
-/// The wrist turns about the vertical tried before a topple, degrees (0 first: no turn).
-const TURNS_DEG: [f64; 7] = [0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0];
-
-/// Score of a wrist turn per radian (against 1 per metre of the patch's distance).
-const TURN_COST: f64 = 0.05;
-
 fn parse_face(text: &str) -> Result<FaceAxis, String> {
     match text.trim() {
         "x" | "X" => Ok(FaceAxis::X),
@@ -90,6 +78,8 @@ fn topple_reason(error: &ToppleError) -> &'static str {
         ToppleError::NoFreePatch { .. } => "no_free_patch",
         ToppleError::AlreadyOnFace { .. } => "already_on_face",
         ToppleError::InvalidModel { .. } => "invalid_model",
+        ToppleError::Refused { .. } => "rejected",
+        ToppleError::NoDirection => "no_free_patch",
     }
 }
 
@@ -249,16 +239,11 @@ impl StatefulAction for Topple {
             .filter(|p| bin.contains(p, 0.01))
             .collect();
         let points = without_held_object(&points, &model, &held, 0.01);
-        let toward = (bin.floor_centre().xy().coords - held.translation.vector.xy())
-            .try_normalize(1e-9)
-            .unwrap_or(Vector2::x());
         // Where it stands the surface (the floor or the top of a lying object) must be flat;
         // where it lands nothing may rise more than 1 cm above it, or than a 10° slope from the
         // pivot edge. The footprint is long along the tipping direction, and in a pile a free
         // strip often runs the other way: the wrist may turn the object about the vertical
-        // first (p_plane keeps the up face; a turn costs `TURN_COST` per radian in the score).
-        // The tipping direction toward the bin's centre is searched first (the arm's reach is
-        // best there); the opposite one only when that has no free patch.
+        // first (p_plane keeps the up face; see `choose_topple`).
         let search = TopplingPlaneParams {
             ceiling: 0.25,
             landing_clearance: 0.01,
@@ -267,10 +252,17 @@ impl StatefulAction for Topple {
             landing_slope: 10f64.to_radians().tan(),
             ..TopplingPlaneParams::default()
         };
-        let object_from_tool = held.inverse() * tool;
-        let params = ToppleParams {
-            epsilon: self.epsilon.get(ctx)?,
-            ..ToppleParams::default()
+        let request = ToppleRequest {
+            points: &points,
+            model: &model,
+            held,
+            object_from_tool: held.inverse() * tool,
+            face,
+            search,
+            params: ToppleParams {
+                epsilon: self.epsilon.get(ctx)?,
+                ..ToppleParams::default()
+            },
         };
         if self.line_check.is_none() {
             // Built once: the robot model of the scene's URDF among the workcell's bins.
@@ -285,113 +277,20 @@ impl StatefulAction for Topple {
                 WorkcellObstacles::of_scene(scene),
             ));
         }
+        let Some(check) = self.line_check.as_ref() else {
+            return Ok(Status::Failure);
+        };
         let joints = workcell
             .arm
             .lock()
             .map_err(|_| NodeError::new("the arm is unusable"))?
             .joint_positions();
-        // Every free patch of a direction and wrist turn is a candidate, best score first; the
-        // first whose motion the arm can execute is taken (a tip tilts the wrist by up to
-        // atan(s / z), 63° onto a soap bar's narrow face, and near a wall or at the edge of
-        // the reach the best patch's arc may be one the arm refuses). The tipping direction
-        // toward the bin's centre is searched first (the arm's reach is best there), then the
-        // opposite one, then along the bin's long and short sides (a tilted wrist swings its
-        // flange 13.5 cm back from the cup: across a 24 cm bin it meets a wall).
-        let axes = bin.base_from_bin.rotation;
-        let along = |v: Vector3<f64>| {
-            let w = axes * v;
-            Vector2::new(w.x, w.y)
-        };
-        let (long, short) = if bin.inner_size.y >= bin.inner_size.x {
-            (along(Vector3::y()), along(Vector3::x()))
-        } else {
-            (along(Vector3::x()), along(Vector3::y()))
-        };
-        let mut directions: Vec<Vector2<f64>> = Vec::new();
-        for d in [toward, -toward, long, -long, short, -short] {
-            // Directions within 20° of one already listed add nothing.
-            if directions
-                .iter()
-                .all(|e| e.dot(&d) < 20f64.to_radians().cos())
-            {
-                directions.push(d);
-            }
-        }
-        let mut last_error = None;
-        let mut refused: Vec<String> = Vec::new();
-        let mut chosen = None;
-        for direction in directions {
-            if refused.len() >= MAX_REFUSED_MOTIONS {
-                break;
-            }
-            let mut candidates: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
-            for turn in TURNS_DEG.map(f64::to_radians) {
-                let turned = Pose::from_parts(
-                    held.translation,
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn) * held.rotation,
-                );
-                let geometry = match topple_geometry(&model, &turned, face, direction) {
-                    Ok(g) => g,
-                    Err(e) => return self.fail(ctx, topple_reason(&e), e),
-                };
-                let found = get_toppling_plane(
-                    &points,
-                    geometry.footprint_length(),
-                    geometry.width,
-                    geometry.yaw(),
-                    geometry.preferred_patch_centre(held.translation.vector.xy()),
-                    &TopplingPlaneParams {
-                        stand_length: Some(geometry.s),
-                        ..search
-                    },
-                );
-                match found {
-                    Ok(mut p) => {
-                        p.score += TURN_COST * turn.abs();
-                        candidates.push((geometry, p, turned));
-                    }
-                    Err(e) => last_error = Some(e),
-                }
-            }
-            candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
-            for (geometry, patch, turned) in candidates {
-                if refused.len() >= MAX_REFUSED_MOTIONS {
-                    break;
-                }
-                let tool = turned * object_from_tool;
-                let plan = match topple_plan(&geometry, &turned, &tool, &patch, &params) {
-                    Ok(p) => p,
-                    Err(e) => return self.fail(ctx, topple_reason(&e), e),
-                };
-                let Some(check) = self.line_check.as_ref() else {
-                    break;
-                };
-                match check.line_through(&joints, &plan.waypoints()) {
-                    Ok(_) => {
-                        chosen = Some(plan);
-                        break;
-                    }
-                    Err(e) => refused.push(e),
-                }
-            }
-            if chosen.is_some() {
-                break;
-            }
-        }
-        let plan = match (chosen, refused.first(), last_error) {
-            (Some(plan), _, _) => plan,
-            (None, Some(first), _) => {
-                let detail = format!(
-                    "the arm can execute none of the {} toppling motions over free patches \
-                     (the best: {first})",
-                    refused.len()
-                );
-                return self.fail(ctx, "rejected", detail);
-            }
-            (None, None, Some(e)) => return self.fail(ctx, topple_reason(&e), e),
-            (None, None, None) => {
-                return self.fail(ctx, "no_free_patch", "no toppling direction");
-            }
+        let directions = tipping_directions(&bin, held.translation.vector.xy());
+        let plan = match choose_topple(&request, &directions, |plan| {
+            check.line_through(&joints, &plan.waypoints()).map(|_| ())
+        }) {
+            Ok(plan) => plan,
+            Err(e) => return self.fail(ctx, topple_reason(&e), e),
         };
         let speeds = ToppleSpeeds {
             transit: scene.robot.cartesian_speed,

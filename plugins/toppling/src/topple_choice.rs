@@ -1,0 +1,266 @@
+//! Which topple to execute (Algorithm 1, lines 3-7, over every way the object could tip).
+//!
+//! The paper finds one toppling plane and tips the object toward it. Here every free patch of
+//! every tipping direction and wrist turn is a candidate, scored by the patch search (a turn
+//! costs [`TURN_COST`] per radian), and the best one whose whole motion the arm can execute is
+//! taken: a tip tilts the wrist by up to `θ = atan(s / z)` (63° onto a soap bar's narrow face),
+//! and near a wall or at the edge of the reach the best patch's arc may be one the arm refuses.
+//! Whether a motion is executable is the caller's question (the `Topple` node asks the robot
+//! model, [`tightpack_workcell::robot::ArmLineCheck`]), so the choice stays a plain function.
+
+use tightpack_workcell::nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
+use tightpack_workcell::scene::Bin;
+use tightpack_workcell::{CuboidModel, FaceAxis, Pose};
+
+use crate::{
+    ToppleError, ToppleGeometry, ToppleParams, TopplePlan, TopplingPlane, TopplingPlaneParams,
+    get_toppling_plane, topple_geometry, topple_plan,
+};
+
+/// The wrist turns about the vertical tried for each direction, degrees (0 first: no turn).
+pub const TURNS_DEG: [f64; 7] = [0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0];
+/// Score of a wrist turn per radian (against 1 per metre of the patch's distance): a turn is
+/// worth it only for a clearly better patch.
+pub const TURN_COST: f64 = 0.05;
+/// How many candidate motions may be refused before the choice gives up: each check plans the
+/// whole motion (a dozen tool lines), and where a wall or the reach rules out the tilt, it
+/// rules out the neighbouring patches as well.
+pub const MAX_REFUSED_MOTIONS: usize = 8;
+
+/// The tipping directions to try, in order: toward the bin's centre from the object (the arm's
+/// reach is best there), away from it, then along the bin's long and short sides (a tilted
+/// wrist swings its flange back from the cup, across a narrow bin into a wall). Directions
+/// within 20° of one already listed are left out.
+pub fn tipping_directions(bin: &Bin, object_xy: Vector2<f64>) -> Vec<Vector2<f64>> {
+    let toward = (bin.floor_centre().xy().coords - object_xy)
+        .try_normalize(1e-9)
+        .unwrap_or(Vector2::x());
+    let along = |v: Vector3<f64>| {
+        let w = bin.base_from_bin.rotation * v;
+        Vector2::new(w.x, w.y)
+    };
+    let (long, short) = if bin.inner_size.y >= bin.inner_size.x {
+        (along(Vector3::y()), along(Vector3::x()))
+    } else {
+        (along(Vector3::x()), along(Vector3::y()))
+    };
+    let mut directions: Vec<Vector2<f64>> = Vec::new();
+    for d in [toward, -toward, long, -long, short, -short] {
+        if directions
+            .iter()
+            .all(|e| e.dot(&d) < 20f64.to_radians().cos())
+        {
+            directions.push(d);
+        }
+    }
+    directions
+}
+
+/// What the choice works on.
+#[derive(Debug, Clone, Copy)]
+pub struct ToppleRequest<'a> {
+    /// The bin's cloud without the held object, base frame.
+    pub points: &'a [Point3<f64>],
+    /// The held object's model.
+    pub model: &'a CuboidModel,
+    /// The held object's pose, `base_from_object`.
+    pub held: Pose,
+    /// The tool pose relative to the object, `object_from_tool`.
+    pub object_from_tool: Pose,
+    /// The face class that must end up.
+    pub face: FaceAxis,
+    /// The patch search's settings (its `stand_length` is set per candidate).
+    pub search: TopplingPlaneParams,
+    /// The plan's settings (`ε`, arc steps, heights).
+    pub params: ToppleParams,
+}
+
+/// The best topple over `directions` whose motion `executable` accepts (it answers why not),
+/// trying the directions in order and each one's patches best score first; at most
+/// [`MAX_REFUSED_MOTIONS`] are refused. Fails with the last patch-search error when no
+/// direction has a free patch, and with [`ToppleError::Refused`] when every candidate tried
+/// was refused.
+pub fn choose_topple(
+    request: &ToppleRequest<'_>,
+    directions: &[Vector2<f64>],
+    mut executable: impl FnMut(&TopplePlan) -> Result<(), String>,
+) -> Result<TopplePlan, ToppleError> {
+    let held = request.held;
+    let mut last_error = None;
+    let mut refused: Vec<String> = Vec::new();
+    for &direction in directions {
+        if refused.len() >= MAX_REFUSED_MOTIONS {
+            break;
+        }
+        let mut candidates: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
+        for turn in TURNS_DEG.map(f64::to_radians) {
+            let turned = Pose::from_parts(
+                held.translation,
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn) * held.rotation,
+            );
+            let geometry = topple_geometry(request.model, &turned, request.face, direction)?;
+            let found = get_toppling_plane(
+                request.points,
+                geometry.footprint_length(),
+                geometry.width,
+                geometry.yaw(),
+                geometry.preferred_patch_centre(held.translation.vector.xy()),
+                &TopplingPlaneParams {
+                    stand_length: Some(geometry.s),
+                    ..request.search
+                },
+            );
+            match found {
+                Ok(mut patch) => {
+                    patch.score += TURN_COST * turn.abs();
+                    candidates.push((geometry, patch, turned));
+                }
+                Err(e) => last_error = Some(e),
+            }
+        }
+        candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
+        for (geometry, patch, turned) in candidates {
+            if refused.len() >= MAX_REFUSED_MOTIONS {
+                break;
+            }
+            let tool = turned * request.object_from_tool;
+            let plan = topple_plan(&geometry, &turned, &tool, &patch, &request.params)?;
+            match executable(&plan) {
+                Ok(()) => return Ok(plan),
+                Err(why) => refused.push(why),
+            }
+        }
+    }
+    if let Some(best) = refused.first() {
+        return Err(ToppleError::Refused {
+            refused: refused.len(),
+            best: best.clone(),
+        });
+    }
+    Err(last_error.unwrap_or(ToppleError::NoDirection))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tightpack_workcell::nalgebra::Translation3;
+    use tightpack_workcell::scene::Scene;
+
+    fn soap() -> CuboidModel {
+        CuboidModel {
+            name: "soap".into(),
+            size: Vector3::new(0.09, 0.06, 0.03),
+            mass: 0.1,
+            friction: 0.5,
+            colour: [0, 0, 0],
+            stable_faces: vec![FaceAxis::Z],
+        }
+    }
+
+    /// A free floor of 30 x 30 cm at z = 0, sampled every 4 mm.
+    fn floor() -> Vec<Point3<f64>> {
+        let mut points = Vec::new();
+        for i in 0..=75 {
+            for j in 0..=75 {
+                points.push(Point3::new(
+                    -0.15 + 0.004 * i as f64,
+                    -0.15 + 0.004 * j as f64,
+                    0.0,
+                ));
+            }
+        }
+        points
+    }
+
+    /// A bar held 5 cm above the floor standing on its narrow side (model y up), to be tipped
+    /// onto its wide face (z).
+    fn request<'a>(points: &'a [Point3<f64>], model: &'a CuboidModel) -> ToppleRequest<'a> {
+        let held = Pose::from_parts(
+            Translation3::new(0.0, 0.0, 0.08),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        ToppleRequest {
+            points,
+            model,
+            held,
+            // The cup on the up face (model −y after the turn), 3 cm above the centre.
+            object_from_tool: Pose::translation(0.0, -0.03, 0.0),
+            face: FaceAxis::Z,
+            search: TopplingPlaneParams::default(),
+            params: ToppleParams::default(),
+        }
+    }
+
+    #[test]
+    fn the_best_executable_candidate_is_taken_after_refusals() {
+        let (points, model) = (floor(), soap());
+        let request = request(&points, &model);
+        let directions = [Vector2::x(), -Vector2::x()];
+        let mut asked = Vec::new();
+        // The arm refuses the first two motions it is asked about.
+        let plan = choose_topple(&request, &directions, |plan| {
+            asked.push(plan.at_plane);
+            if asked.len() <= 2 {
+                Err(format!("refused {}", asked.len()))
+            } else {
+                Ok(())
+            }
+        })
+        .expect("a third candidate");
+        assert_eq!(asked.len(), 3);
+        assert_eq!(plan.at_plane, asked[2]);
+        // Every candidate is a distinct motion.
+        assert!(asked[0] != asked[1] && asked[1] != asked[2]);
+    }
+
+    #[test]
+    fn when_the_arm_refuses_everything_the_error_names_the_count_and_the_best() {
+        let (points, model) = (floor(), soap());
+        let request = request(&points, &model);
+        let directions = [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()];
+        let mut asked = 0;
+        let err = choose_topple(&request, &directions, |_| {
+            asked += 1;
+            Err(format!("segment to waypoint 6: reason {asked}"))
+        })
+        .expect_err("all refused");
+        assert_eq!(asked, MAX_REFUSED_MOTIONS);
+        assert_eq!(
+            err,
+            ToppleError::Refused {
+                refused: MAX_REFUSED_MOTIONS,
+                best: "segment to waypoint 6: reason 1".into(),
+            }
+        );
+        assert!(
+            err.to_string()
+                .starts_with("the arm can execute none of the 8 toppling motions")
+        );
+    }
+
+    #[test]
+    fn no_direction_is_an_error_not_a_panic() {
+        let (points, model) = (floor(), soap());
+        let err = choose_topple(&request(&points, &model), &[], |_| Ok(())).expect_err("none");
+        assert_eq!(err, ToppleError::NoDirection);
+    }
+
+    #[test]
+    fn directions_start_toward_the_centre_and_cover_the_bin_sides() {
+        let scene = Scene::default_embedded();
+        let bin = scene.bin(&scene.source_bin).expect("a source bin");
+        let corner = bin.base_from_bin * Point3::new(0.1, 0.15, 0.0);
+        let d = tipping_directions(bin, corner.xy().coords);
+        let toward = (bin.floor_centre().xy() - corner.xy()).normalize();
+        assert!((d[0] - toward).norm() < 1e-9);
+        assert!((d[1] + toward).norm() < 1e-9);
+        // The bin's long side (its y) is among them, and no two are within 20°.
+        let long = (bin.base_from_bin.rotation * Vector3::y()).xy();
+        assert!(d.iter().any(|v| (v - long).norm() < 1e-9));
+        for (i, a) in d.iter().enumerate() {
+            for b in &d[i + 1..] {
+                assert!(a.dot(b) < 20f64.to_radians().cos());
+            }
+        }
+    }
+}
