@@ -146,15 +146,12 @@ mod tests {
     use tightpack_workcell::nalgebra::Translation3;
     use tightpack_workcell::scene::Scene;
 
+    /// The default scene's soap bar (90 x 60 x 30 mm).
     fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
+        Scene::default_embedded()
+            .model("soap")
+            .cloned()
+            .expect("the default scene has the soap bar")
     }
 
     /// A free floor of 30 x 30 cm at z = 0, sampled every 4 mm.
