@@ -199,6 +199,41 @@ fn the_v5_baseline_picks_pose_unaware_and_drops_into_the_target_bin() {
     assert_eq!((c.picks, c.failed_picks, c.transfers), (1, 0, 1));
 }
 
+/// The bin's floor is flat, horizontal and larger than any object: it is still no graspable
+/// point. In an empty bin the node fails with `no_graspable_point` and nothing is picked.
+#[test]
+fn an_empty_bin_has_no_locally_graspable_point() {
+    let scene = scene();
+    let source = scene.bin("source").cloned().expect("source bin");
+    let bench = Bench::new(scene, 11);
+    bench.settle(0.1);
+    let floor = PointCloud::from_points(bench.cloud(&source, 0.003));
+    assert!(!floor.points.is_empty(), "the floor is in the cloud");
+    let registry = tightpack::builtin_registry();
+    let mut tree = TreeLoader::new(&registry)
+        .load_str(V5_TREE, "v5.yaml")
+        .expect("the tree loads");
+    tree.resources_mut().insert(bench.workcell.clone());
+    tree.blackboard_mut()
+        .set(ScopeId::ROOT, "source_cloud", floor)
+        .expect("cloud");
+    let start_time = bench.world.lock().expect("world").time();
+    let mut clock = BenchClock {
+        world: bench.world.clone(),
+        start: start_time,
+    };
+    let outcome = Executor::new()
+        .rate_hz(60.0)
+        .max_ticks(600)
+        .run(&mut tree, &mut clock, None)
+        .expect("the clock runs");
+    assert_eq!(outcome.status, Status::Failure);
+    let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
+    assert_eq!(why, None, "the Pick never ran");
+    let c = *bench.workcell.counters.lock().expect("counters");
+    assert_eq!(c.picks, 0);
+}
+
 const PLACE_TREE: &str = r#"
 main: Main
 trees:

@@ -3,8 +3,10 @@
 //!
 //! No segmentation and no model: candidates are the highest point of each 1 cm cell, tried
 //! highest first; a candidate passes when the points within the cup radius are numerous, fit a
-//! plane (least squares) whose tilt is small and from which none strays by more than the
-//! flatness tolerance, and surround the candidate on all sides (no edge or hole under the lip).
+//! plane (least squares) whose tilt is small and from which at most a tenth stray by more than
+//! the flatness tolerance (a depth camera's flying pixels and quantisation steps would reject
+//! every real face if none might), and surround the candidate on all sides (no edge or hole
+//! under the lip).
 
 use tightpack_workcell::PickPoint;
 use tightpack_workcell::nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
@@ -89,7 +91,9 @@ pub fn locally_graspable_point(
         }
         let flat = patch
             .iter()
-            .all(|p| normal.dot(&(p - mean)).abs() <= params.flatness_tolerance);
+            .filter(|p| normal.dot(&(*p - mean)).abs() <= params.flatness_tolerance)
+            .count()
+            >= (0.9 * patch.len() as f64).ceil() as usize;
         if !flat {
             continue;
         }
@@ -170,6 +174,25 @@ mod tests {
         assert!((p.position.z - 0.05).abs() < 1e-9);
         assert!((p.position.x - 0.1).abs() <= 0.03 - 0.01 + 1e-9);
         assert!((p.normal - Vector3::z()).norm() < 1e-9);
+    }
+
+    /// A flat top with a few depth outliers (5 mm off, as flying pixels are) is still a
+    /// graspable face; the same top with every fourth point off is not.
+    #[test]
+    fn a_few_stray_depth_samples_do_not_spoil_a_flat_face() {
+        let with_strays = |every: usize| {
+            let mut points = patch(0.0, 0.0, |_, _| 0.04, 0.03);
+            for (i, p) in points.iter_mut().enumerate() {
+                if i % every == 0 {
+                    p.z += 0.005;
+                }
+            }
+            points
+        };
+        let p = locally_graspable_point(&with_strays(40), &GraspableParams::default())
+            .expect("flat top");
+        assert!((p.position.z - 0.04).abs() < 0.001, "{p:?}");
+        assert!(locally_graspable_point(&with_strays(4), &GraspableParams::default()).is_none());
     }
 
     #[test]

@@ -10,8 +10,13 @@ use tightpack_workcell::PointCloud;
 use super::workcell_access::{optional, pick_point_type, workcell};
 use crate::{GraspableParams, locally_graspable_point};
 
+/// Height above the bin floor below which cloud points are the floor, metres (the SR300's
+/// depth noise at the floor is about a millimetre).
+const ABOVE_FLOOR: f64 = 0.005;
+
 /// Picks the highest point of the source bin's cloud with a flat, near-horizontal patch of the
 /// cup's size around it: the paper's pose-unaware baseline (V5), no segmentation, no model.
+/// The bin's floor is never a candidate.
 ///
 /// - **Success**: `pick_point` is written.
 /// - **Failure**: `reason` is `no_cloud` (no capture) or `no_graspable_point`.
@@ -99,10 +104,14 @@ impl SyncAction for LocallyGraspablePoint {
                 }
             }
         };
+        // The bin's floor is the flattest patch of all, and no object: only points standing
+        // above it are candidates (an empty bin has no graspable point).
         let points: Vec<_> = cloud
             .points
             .into_iter()
-            .filter(|p| bin.contains(p, 0.0))
+            .filter(|p| {
+                bin.contains(p, 0.0) && bin.base_from_bin.inverse_transform_point(p).z > ABOVE_FLOOR
+            })
             .collect();
         let params = GraspableParams {
             cup_radius: scene.suction.cup_radius,
@@ -116,6 +125,13 @@ impl SyncAction for LocallyGraspablePoint {
                 Ok(Status::Success)
             }
             None => {
+                let detail = format!(
+                    "no flat, near-horizontal patch of the cup's size among the {} points above \
+                     the floor of bin `{}`",
+                    points.len(),
+                    bin.name
+                );
+                ctx.explain_failure("no_graspable_point", &detail);
                 self.reason.set(ctx, "no_graspable_point".to_string())?;
                 Ok(Status::Failure)
             }
