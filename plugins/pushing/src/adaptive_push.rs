@@ -162,9 +162,12 @@ pub fn adaptive_push(
 }
 
 /// How far points may reach into the target's footprint, metres, and the cell still count as
-/// free: the depth noise of a neighbour's side face at the cell's edge, a neighbour placed a
-/// millimetre over the line. Under pose noise a misplaced neighbour reaches centimetres in.
-pub const CELL_INTRUSION: f64 = 0.002;
+/// free: the fine correction's τ (PAPER.md, Algorithm 4), within which the pipeline takes a
+/// neighbour as placed, and which tight push-place shoves back against the compliant walls.
+/// Under pose noise a misplaced neighbour reaches centimetres in. (At 2 mm V1 on sensed seed 5
+/// stopped at 1 of 9 targets, its second one next to a neighbour a few millimetres over the
+/// line; at 1 cm its recall at 10 mm under high noise fell from 69 % to 52 %.)
+pub const CELL_INTRUSION: f64 = 0.005;
 
 /// A failure to find a pre-push pose becomes [`PushError::NoClearance`] when the target's own
 /// footprint (shrunk by [`CELL_INTRUSION`]) holds no point: the cell is free and only the room
@@ -511,14 +514,20 @@ mod tests {
         assert!(plan.distance() < 0.003);
     }
 
+    /// Four neighbours 8 mm inside the centre cell, more than [`CELL_INTRUSION`]: no room.
+    /// At 3 mm each the cell counts as free (within the fine correction's τ) and only the
+    /// room for the margin is missing: no clearance, the cue for tight push-place.
     #[test]
     fn a_hole_smaller_than_the_object_is_no_room() {
         let model = soap();
-        let (bin, target) = four_around_centre(0.005);
-        let cloud = bin.cloud(&model);
         let params = AdaptivePushParams::paper(model.size.z, 0.0125);
-        let err = adaptive_push(&cloud, &target, &model, &params).expect_err("no room");
+        let (bin, target) = four_around_centre(0.008);
+        let err = adaptive_push(&bin.cloud(&model), &target, &model, &params).expect_err("no room");
         assert!(matches!(err, PushError::NoRoom { .. }), "{err}");
+        let (bin, target) = four_around_centre(0.003);
+        let err =
+            adaptive_push(&bin.cloud(&model), &target, &model, &params).expect_err("no clearance");
+        assert!(matches!(err, PushError::NoClearance { .. }), "{err}");
     }
 
     /// The corner cell 2 (+x −y) of a bin with 4.5 mm between the grid and the walls, its −x
