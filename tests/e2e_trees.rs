@@ -50,7 +50,7 @@ fn run(options: &EpisodeOptions) -> EpisodeResult {
 /// V1 with sensed perception packs the default bin: all 9 targets within ε (Eq. 1), a tight
 /// grid (volumetric error under 1 %, every object within 5 mm ADI). Seeds 0, 4 and 7 are
 /// three of the seeds 0-9 that pack today (4 of 10 with seed 1; `docs/EVALUATION.md` has the rate and
-/// why the others stop at 1-8 objects), so a regression in any stage of the pipeline fails here.
+/// why the others stop at 6-8 objects), so a regression in any stage of the pipeline fails here.
 #[test]
 fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     for seed in [0, 4, 7] {
@@ -65,7 +65,7 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     }
 }
 
-/// The goal: V1 packs every pile, not some. Seeds 2, 3, 5, 6, 8 and 9 stop at 1-8 objects today.
+/// The goal: V1 packs every pile, not some. Seeds 2, 3, 5, 6, 8 and 9 stop at 6-8 objects today.
 #[test]
 #[ignore = "known failing (issue 7 open): V1 packs 4 of seeds 0-9 with sensed perception; run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
