@@ -157,18 +157,13 @@ trees:
         - DropAbove: { target: "{target}", reason: "{why}" }
 "#;
 
-#[test]
-fn the_v5_baseline_picks_pose_unaware_and_drops_into_the_target_bin() {
-    let scene = scene();
-    let model = soap_bar();
-    let source = scene.bin("source").cloned().expect("source bin");
-    let target_bin = scene.bin("target").cloned().expect("target bin");
-    let bench = Bench::new(scene, 11);
-    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.03, -0.02, 0.016));
-    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4);
-    let bar = bench.add(&model, &Pose::from_parts(start, yaw));
-    bench.settle(0.5);
-    let source_cloud = PointCloud::from_points(bench.cloud(&source, 0.003));
+/// Runs `V5_TREE` on `bench` with `source_cloud` for at most `max_ticks` at 60 Hz; returns the
+/// outcome and the blackboard's `why` (written by the pick, transfer or drop on a failure).
+fn run_v5_tree(
+    bench: &Bench,
+    source_cloud: PointCloud,
+    max_ticks: u64,
+) -> (Status, Option<String>) {
     let registry = tightpack::builtin_registry();
     let mut tree = TreeLoader::new(&registry)
         .load_str(V5_TREE, "v5.yaml")
@@ -184,11 +179,27 @@ fn the_v5_baseline_picks_pose_unaware_and_drops_into_the_target_bin() {
     };
     let outcome = Executor::new()
         .rate_hz(60.0)
-        .max_ticks(60 * 120)
+        .max_ticks(max_ticks)
         .run(&mut tree, &mut clock, None)
         .expect("the clock runs");
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
-    assert_eq!(outcome.status, Status::Success, "why: {why:?}");
+    (outcome.status, why)
+}
+
+#[test]
+fn the_v5_baseline_picks_pose_unaware_and_drops_into_the_target_bin() {
+    let scene = scene();
+    let model = soap_bar();
+    let source = scene.bin("source").cloned().expect("source bin");
+    let target_bin = scene.bin("target").cloned().expect("target bin");
+    let bench = Bench::new(scene, 11);
+    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.03, -0.02, 0.016));
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4);
+    let bar = bench.add(&model, &Pose::from_parts(start, yaw));
+    bench.settle(0.5);
+    let source_cloud = PointCloud::from_points(bench.cloud(&source, 0.003));
+    let (status, why) = run_v5_tree(&bench, source_cloud, 60 * 120);
+    assert_eq!(status, Status::Success, "why: {why:?}");
     bench.settle(1.0);
     let end = bench.pose(bar);
     assert!(
@@ -209,26 +220,8 @@ fn an_empty_bin_has_no_locally_graspable_point() {
     bench.settle(0.1);
     let floor = PointCloud::from_points(bench.cloud(&source, 0.003));
     assert!(!floor.points.is_empty(), "the floor is in the cloud");
-    let registry = tightpack::builtin_registry();
-    let mut tree = TreeLoader::new(&registry)
-        .load_str(V5_TREE, "v5.yaml")
-        .expect("the tree loads");
-    tree.resources_mut().insert(bench.workcell.clone());
-    tree.blackboard_mut()
-        .set(ScopeId::ROOT, "source_cloud", floor)
-        .expect("cloud");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(600)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
-    assert_eq!(outcome.status, Status::Failure);
-    let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
+    let (status, why) = run_v5_tree(&bench, floor, 600);
+    assert_eq!(status, Status::Failure);
     assert_eq!(why, None, "the Pick never ran");
     let c = *bench.workcell.counters.lock().expect("counters");
     assert_eq!(c.picks, 0);
