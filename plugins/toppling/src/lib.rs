@@ -31,7 +31,8 @@ pub use support_plane::{
     SupportPlane, SupportPlaneParams, fit_plane_least_squares, fit_support_plane,
 };
 pub use topple_choice::{
-    MAX_REFUSED_MOTIONS, TURN_COST, TURNS_DEG, ToppleRequest, choose_topple, tipping_directions,
+    MAX_REFUSED_MOTIONS, MAX_REFUSED_PER_DIRECTION, TURN_COST, TURNS_DEG, ToppleRequest,
+    choose_topple, tipping_directions,
 };
 pub use topple_error::ToppleError;
 pub use topple_plan::{

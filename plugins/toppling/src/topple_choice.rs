@@ -22,10 +22,13 @@ pub const TURNS_DEG: [f64; 7] = [0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0];
 /// Score of a wrist turn per radian (against 1 per metre of the patch's distance): a turn is
 /// worth it only for a clearly better patch.
 pub const TURN_COST: f64 = 0.05;
-/// How many candidate motions may be refused before the choice gives up: each check plans the
-/// whole motion (a dozen tool lines), and where a wall or the reach rules out the tilt, it
-/// rules out the neighbouring patches as well.
-pub const MAX_REFUSED_MOTIONS: usize = 8;
+/// How many candidate motions may be refused in all before the choice gives up: each check
+/// plans the whole motion (a dozen tool lines).
+pub const MAX_REFUSED_MOTIONS: usize = 18;
+/// How many candidate motions of one tipping direction may be refused before the next
+/// direction is tried: the turns of one direction tilt the wrist the same way, so a wall that
+/// refuses the first few refuses the rest, while another direction tilts it away.
+pub const MAX_REFUSED_PER_DIRECTION: usize = 3;
 
 /// The tipping directions to try, in order: toward the bin's centre from the object (the arm's
 /// reach is best there), away from it, then along the bin's long and short sides (a tilted
@@ -77,7 +80,7 @@ pub struct ToppleRequest<'a> {
 
 /// The best topple over `directions` whose motion `executable` accepts (it answers why not),
 /// trying the directions in order and each one's patches best score first; at most
-/// [`MAX_REFUSED_MOTIONS`] are refused. Fails with the last patch-search error when no
+/// [`MAX_REFUSED_PER_DIRECTION`] are refused per direction and [`MAX_REFUSED_MOTIONS`] in all. Fails with the last patch-search error when no
 /// direction has a free patch, and with [`ToppleError::Refused`] when every candidate tried
 /// was refused.
 pub fn choose_topple(
@@ -119,8 +122,11 @@ pub fn choose_topple(
             }
         }
         candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
+        let refused_before = refused.len();
         for (geometry, patch, turned) in candidates {
-            if refused.len() >= MAX_REFUSED_MOTIONS {
+            if refused.len() >= MAX_REFUSED_MOTIONS
+                || refused.len() - refused_before >= MAX_REFUSED_PER_DIRECTION
+            {
                 break;
             }
             let tool = turned * request.object_from_tool;
@@ -215,24 +221,45 @@ mod tests {
         let (points, model) = (floor(), soap());
         let request = request(&points, &model);
         let directions = [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()];
-        let mut asked = 0;
-        let err = choose_topple(&request, &directions, |_| {
-            asked += 1;
-            Err(format!("segment to waypoint 6: reason {asked}"))
+        let mut asked = Vec::new();
+        let err = choose_topple(&request, &directions, |plan| {
+            asked.push(plan.at_plane);
+            Err(format!("segment to waypoint 6: reason {}", asked.len()))
         })
         .expect_err("all refused");
-        assert_eq!(asked, MAX_REFUSED_MOTIONS);
+        // Each direction has a patch for every wrist turn; three of each are asked about.
+        assert_eq!(asked.len(), 4 * MAX_REFUSED_PER_DIRECTION);
         assert_eq!(
             err,
             ToppleError::Refused {
-                refused: MAX_REFUSED_MOTIONS,
+                refused: 12,
                 best: "segment to waypoint 6: reason 1".into(),
             }
         );
         assert!(
             err.to_string()
-                .starts_with("the arm can execute none of the 8 toppling motions")
+                .starts_with("the arm can execute none of the 12 toppling motions")
         );
+    }
+
+    #[test]
+    fn refusals_stop_at_the_total_cap_over_many_directions() {
+        let (points, model) = (floor(), soap());
+        let request = request(&points, &model);
+        let directions: Vec<Vector2<f64>> = (0..8)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::FRAC_PI_4;
+                Vector2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let mut asked = 0;
+        let err = choose_topple(&request, &directions, |_| {
+            asked += 1;
+            Err("refused".into())
+        })
+        .expect_err("all refused");
+        assert_eq!(asked, MAX_REFUSED_MOTIONS);
+        assert!(matches!(err, ToppleError::Refused { refused: 18, .. }));
     }
 
     #[test]
