@@ -35,10 +35,6 @@ trees:
             reason: "{reason}"
             detail: "{detail}"
         # red edge "topple failed" (no free patch, a rejected motion): the object is still on
-        # the cup; let go of it over the pile so that Sensing sees the bin again.
+        # the cup; let go of it over the pile so that Sensing sees the bin again (DropHeld, in
+        # place.yaml).
         - SubTree: { tree: DropHeld, _autoremap: true }
-  # V4's naive topple: let go of a wrongly picked object above the pile (PAPER.md, V4), 5 cm
-  # higher than a drop at a target so that it clears the pile; the simulated workcell seeds
-  # the source bin's pose.
-  DropHeld:
-    DropAbove: { target: "{@source_bin_pose}", clearance: 0.12, reason: "{reason}", detail: "{detail}" }
