@@ -36,13 +36,16 @@ bins:
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target
-    # 4 boxes side by side on their wide face (4 x 45 mm by 190 mm), 1.5 mm of clearance per
-    # box across and 1 cm at each end. The paper does not make this demonstration a tight
-    # one, and along a 19 cm box the in-hand yaw error counts: turned by 2° its ends reach
-    # 3.3 mm further (with 3 mm at each end the first box met the rim on its way down).
-    # Under 190 mm across, so the boxes lie only one way.
+    # 4 boxes side by side on their wide face (190 mm along the bin's x, 4 x 45 mm along its
+    # y), 5 mm apart (the target's `gap`), 2.5 mm to the side walls and 1 cm at each end. The
+    # paper does not make this demonstration a tight one ("every run succeeded in placing the
+    # objects inside the bin"), and along a 19 cm box the in-hand yaw error counts: turned by
+    # 2° its ends reach 3.3 mm further. With the boxes touching (a 186 mm wide bin, 1.5 mm per
+    # box) the last cell between two placed boxes had neither clearance nor a wall to lean on:
+    # every push failed `no_clearance` and tight push-place found no room (seeds 0 and 3).
+    # Either way round 4 boxes fit; the grid keeps the first (the 190 mm edge along x).
     pose: {position: [0.4763, 0.275, 0.005], yaw: 30 deg}
-    inner_size: [0.186, 0.21, 0.08]
+    inner_size: [0.21, 0.20, 0.08]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
 
@@ -57,7 +60,8 @@ targets:
     object: toothpaste
     face: z
     layers: 1
-    gap: 0
+    # 5 mm between neighbours: the room a push needs beside a placed box.
+    gap: 0.005
 
 cameras:
   - name: source_camera
