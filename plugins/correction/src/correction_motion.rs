@@ -1,6 +1,6 @@
 //! Tool waypoints that execute a correction: the cup comes down on the object's top face,
-//! takes hold of it with the vacuum, moves it by the correction's planar motion, lets go and
-//! lifts.
+//! takes hold of it with the vacuum, moves it by the correction's planar motion (turning it
+//! about the vertical through the cup by the correction's turn), lets go and lifts.
 //!
 //! The paper pushes a tilted object "from a side"; in a tight grid there is no room beside an
 //! object for the cup, so both the push and the pull are executed as a drag on the top face,
@@ -27,6 +27,8 @@ pub struct CorrectionMotion {
     pub retreat: Pose,
     /// The drag, base frame.
     pub motion: Vector3<f64>,
+    /// The turn about the vertical through the cup during the drag, radians.
+    pub turn: f64,
 }
 
 impl CorrectionMotion {
@@ -58,7 +60,7 @@ impl CorrectionMotion {
         let rotation = facing(&n, yaw);
         let at = |offset: f64| Pose::from_parts(Translation3::from(c + n * offset), rotation);
         let contact = at(-press_depth);
-        let drag_end = Translation3::from(correction.motion) * contact;
+        let drag_end = dragged(&contact, &correction.motion, correction.turn);
         CorrectionMotion {
             above: Pose::from_parts(
                 Translation3::from(c + Vector3::z() * approach_height),
@@ -69,12 +71,13 @@ impl CorrectionMotion {
             drag_end,
             retreat: Translation3::new(0.0, 0.0, retreat_height) * drag_end,
             motion: correction.motion,
+            turn: correction.turn,
         }
     }
 
     /// The drag's end from where the cup really met the object.
     pub fn drag_from(&self, actual_contact: &Pose) -> Pose {
-        Translation3::from(self.motion) * actual_contact
+        dragged(actual_contact, &self.motion, self.turn)
     }
 
     /// The retreat from where the drag really ended.
@@ -82,6 +85,14 @@ impl CorrectionMotion {
         let lift = self.retreat.translation.vector.z - self.drag_end.translation.vector.z;
         Translation3::new(0.0, 0.0, lift) * actual
     }
+}
+
+/// `tool` moved by `motion` and turned by `turn` about the vertical through itself.
+fn dragged(tool: &Pose, motion: &Vector3<f64>, turn: f64) -> Pose {
+    Pose::from_parts(
+        Translation3::from(tool.translation.vector + motion),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn) * tool.rotation,
+    )
 }
 
 /// A tool orientation with z along `-normal` and x as near as possible to the direction `yaw`.
@@ -109,6 +120,7 @@ mod tests {
             target: 8,
             centre: Point3::new(0.5, 0.1, 0.03),
             motion: Vector3::new(-0.008, -0.006, 0.0),
+            turn: 0.0,
             tilt: 0.0,
             normal: Vector3::z(),
             beta: 0.01,
@@ -135,5 +147,35 @@ mod tests {
         // Contact met 2 mm higher: the drag keeps that height.
         let actual = Translation3::new(0.0, 0.0, 0.002) * m.contact;
         assert!((m.drag_from(&actual).translation.vector.z - 0.028).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_turning_pull_turns_the_tool_about_the_vertical_through_the_cup() {
+        let correction = Correction {
+            kind: CorrectionKind::Pull,
+            segment: 1,
+            target: 2,
+            centre: Point3::new(0.5, 0.1, 0.03),
+            motion: Vector3::new(0.004, 0.0, 0.0),
+            turn: -10f64.to_radians(),
+            tilt: 0.0,
+            normal: Vector3::z(),
+            beta: 0.012,
+        };
+        let m = CorrectionMotion::new(&correction, 0.3, 0.2, 0.05, 0.004, 0.08);
+        let end = m.drag_end;
+        assert!((end.translation.vector - Vector3::new(0.504, 0.1, 0.026)).norm() < 1e-12);
+        // Still pointing down, turned by -10° about z from the contact.
+        assert!((end.rotation * Vector3::z() + Vector3::z()).norm() < 1e-12);
+        let turned = m.contact.rotation.inverse() * end.rotation;
+        assert!((turned.angle() - 10f64.to_radians()).abs() < 1e-9);
+        assert!(
+            (m.contact.rotation * (turned * Vector3::x())).y
+                < (m.contact.rotation * Vector3::x()).y
+        );
+        // Re-planned from where the cup really met the face, the turn is the same.
+        let actual = Translation3::new(0.001, 0.0, 0.002) * m.contact;
+        let again = m.drag_from(&actual);
+        assert!((again.rotation.angle_to(&end.rotation)).abs() < 1e-12);
     }
 }

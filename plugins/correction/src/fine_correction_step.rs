@@ -12,7 +12,7 @@
 use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::{CuboidModel, Pose, TopFaceSegment};
 
-use crate::{FaceRectangle, visible_offset};
+use crate::{FaceRectangle, face_turn, visible_offset};
 
 /// Settings of Algorithm 4, with the paper's values as defaults where it gives them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +23,9 @@ pub struct FineCorrectionParams {
     pub epsilon: f64,
     /// `τ`: largest Hausdorff distance to the target that needs no pull, metres (5 mm).
     pub tau: f64,
+    /// Smallest turn of a pulled face that the pull also undoes, radians (see
+    /// [`face_turn`](crate::face_turn)): a 90 mm bar turned by 2° moves its corners 1.6 mm.
+    pub min_turn: f64,
 }
 
 impl Default for FineCorrectionParams {
@@ -32,6 +35,7 @@ impl Default for FineCorrectionParams {
             // A tilt of 3°.
             epsilon: 1.0 - 3f64.to_radians().cos(),
             tau: 0.005,
+            min_turn: 2f64.to_radians(),
         }
     }
 }
@@ -68,6 +72,9 @@ pub struct Correction {
     pub centre: Point3<f64>,
     /// The planar motion to apply to the object, metres.
     pub motion: Vector3<f64>,
+    /// The turn to apply to the object about the vertical through `centre` during the
+    /// motion, radians (counter-clockwise seen from above; 0 for a push).
+    pub turn: f64,
     /// The segment's tilt from the support normal, radians.
     pub tilt: f64,
     /// The segment's top-face normal (the cup approaches along its negation).
@@ -75,6 +82,10 @@ pub struct Correction {
     /// `β`: the Hausdorff distance to the matched target, metres.
     pub beta: f64,
 }
+
+/// How far a face must spread beyond its target's rectangle before a pull turns it, metres: a
+/// 90 x 60 mm bar turned by 2° spreads 5 mm, the SR300's ragged edge about 1 mm.
+const TURN_SPREAD: f64 = 0.002;
 
 /// The target whose top-face centre is nearest (in the support plane) to `centre`.
 pub fn nearest_target(
@@ -143,6 +154,7 @@ pub fn fine_correction_step(
                 target,
                 centre: segment.centroid,
                 motion: projected * params.alpha,
+                turn: 0.0,
                 tilt,
                 normal: n,
                 beta,
@@ -150,17 +162,28 @@ pub fn fine_correction_step(
         }
         // Lines 10-11: β ← Hausdorff(p̂^i, X^i); is β > τ?
         if beta > params.tau {
-            // Wider than one face by more than 2τ (two faces merged, a bar turned across its
-            // cell): no planar pull brings it within τ, and pulling it drags bars into their
-            // neighbours' cells.
+            // A face turned from its target's orientation (the held object's yaw error) is
+            // turned back about the cup during the pull; the shift is that of the turned face.
+            let turn = face_turn(&target_face, &segment.cloud.points, &segment.centroid)
+                .filter(|t| t.angle.abs() >= params.min_turn && t.is_needed(TURN_SPREAD));
+            let (offset, turn) = match turn {
+                Some(t) => match visible_offset(&target_face, &t.turned) {
+                    Some(turned) => (turned, t.angle),
+                    None => (offset, 0.0),
+                },
+                None => (offset, 0.0),
+            };
+            // Wider than one face by more than 2τ even turned (two faces merged, a bar turned
+            // across its cell): no pull brings it within τ, and pulling it drags bars into
+            // their neighbours' cells.
             if offset.excess_width > 2.0 * params.tau {
                 continue;
             }
             // Line 13: pull X^i toward p̂^i: the least translation that brings the visible
             // face within the target's (|shift| ≤ β).
             let planar = offset.shift - n_s * offset.shift.dot(&n_s);
-            if planar.norm() < 1e-4 {
-                // An error a planar pull cannot fix (a pure turn about the centre).
+            if planar.norm() < 1e-4 && turn == 0.0 {
+                // An error neither a pull nor a turn about the face's centre can fix.
                 continue;
             }
             return Some(Correction {
@@ -169,6 +192,7 @@ pub fn fine_correction_step(
                 target,
                 centre: segment.centroid,
                 motion: planar,
+                turn,
                 tilt,
                 normal: n,
                 beta,
@@ -287,6 +311,58 @@ mod tests {
             "{:?}",
             c.motion
         );
+    }
+
+    /// The high-noise episodes' bar put down turned by the held object's yaw error: 12° turn
+    /// spreads a 90 x 60 mm face 28 mm beyond its cell, which a planar pull cannot fix (before
+    /// `face_turn`, such a face was passed over and its neighbour's push found no room).
+    #[test]
+    fn a_turned_object_is_pulled_and_turned_back() {
+        let model = soap();
+        let targets = grid_targets(&model);
+        let mut poses = targets.clone();
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 12f64.to_radians());
+        poses[8] = Pose::from_parts(
+            targets[8].translation * Translation3::new(0.003, -0.002, 0.0),
+            turn * targets[8].rotation,
+        );
+        let c = fine_correction_step(
+            &scene(&poses),
+            &model,
+            &targets,
+            &pivot(),
+            &Vector3::z(),
+            &FineCorrectionParams::default(),
+            &[],
+        )
+        .expect("a correction");
+        assert_eq!((c.kind, c.target), (CorrectionKind::Pull, 8));
+        assert!(
+            (c.turn + 12f64.to_radians()).abs() < 0.1f64.to_radians(),
+            "{}",
+            c.turn
+        );
+        assert!(
+            (c.motion - Vector3::new(-0.003, 0.002, 0.0)).norm() < 1e-3,
+            "{:?}",
+            c.motion
+        );
+        // With turning switched off the face is passed over, as before.
+        let never = FineCorrectionParams {
+            min_turn: std::f64::consts::PI,
+            ..FineCorrectionParams::default()
+        };
+        let segments = scene(&poses);
+        let none = fine_correction_step(
+            &segments,
+            &model,
+            &targets,
+            &pivot(),
+            &Vector3::z(),
+            &never,
+            &[],
+        );
+        assert_eq!(none, None);
     }
 
     #[test]

@@ -3,7 +3,8 @@
 //!
 //! - [`fine_correction_step`]: the first object (from the corner pivot outward) that is tilted
 //!   (push it by `α` × its top normal's XY projection) or off its target by more than `τ`
-//!   (pull it back by the Hausdorff distance `β`).
+//!   (pull it back by the Hausdorff distance `β`, turning it back when its face is turned from
+//!   the target's: [`face_turn`]).
 //! - [`CorrectionMotion`]: the tool waypoints of a push or pull (approach, contact, drag, retreat).
 //! - [`hausdorff`] and [`FaceRectangle`]: `β` between a target top face and a segment.
 //!
@@ -13,6 +14,7 @@
 
 mod correction_motion;
 mod correction_steps;
+mod face_turn;
 mod fine_correction_step;
 mod hausdorff;
 pub mod nodes;
@@ -20,6 +22,7 @@ mod visible_offset;
 
 pub use correction_motion::CorrectionMotion;
 pub use correction_steps::{CorrectionSpeeds, correction_steps};
+pub use face_turn::{FaceTurn, MAX_TURN_DEG, face_turn};
 pub use fine_correction_step::{
     Correction, CorrectionKind, FineCorrectionParams, fine_correction_step, nearest_target,
 };

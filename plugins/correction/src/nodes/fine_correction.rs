@@ -51,6 +51,7 @@ pub struct FineCorrection {
     bin: Input<String>,
     alpha: Input<f64>,
     tilt_deg: Input<f64>,
+    min_turn_deg: Input<f64>,
     tau: Input<f64>,
     max_per_object: Input<u64>,
     approach_height: Input<f64>,
@@ -93,6 +94,9 @@ impl NodeSpec for FineCorrection {
             Port::input::<f64>("tilt_deg")
                 .default_value("3.0")
                 .description("tilt that counts as not flat, degrees (ε = 1 − cos)"),
+            Port::input::<f64>("min_turn_deg")
+                .default_value("2")
+                .description("smallest turn of a pulled face (from its target's orientation) that the pull undoes, degrees"),
             Port::input::<f64>("tau")
                 .default_value("0.005")
                 .description("τ: Hausdorff distance that needs a pull, m"),
@@ -113,6 +117,7 @@ impl NodeSpec for FineCorrection {
             bin: ports.input("bin")?,
             alpha: ports.input("alpha")?,
             tilt_deg: ports.input("tilt_deg")?,
+            min_turn_deg: ports.input("min_turn_deg")?,
             tau: ports.input("tau")?,
             max_per_object: ports.input("max_per_object")?,
             approach_height: ports.input("approach_height")?,
@@ -143,6 +148,7 @@ impl StatefulAction for FineCorrection {
             alpha: self.alpha.get(ctx)?,
             epsilon: 1.0 - self.tilt_deg.get(ctx)?.to_radians().cos(),
             tau: self.tau.get(ctx)?,
+            min_turn: self.min_turn_deg.get(ctx)?.to_radians(),
         };
         let cap = self.max_per_object.get(ctx)?;
         let exhausted: Vec<usize> = self
