@@ -1,6 +1,7 @@
 //! The primitives' nodes in a tree, on the simulated workcell: `Pick`, `NextTarget`,
-//! `Transfer` and `AdaptivePush` place the ninth bar of a grid (Success, counters), and a
-//! failing push leaves its failure kind on the blackboard for the tree to branch on.
+//! `Transfer` and `AdaptivePush` place the ninth bar of a grid (Success, counters), a
+//! failing push leaves its failure kind on the blackboard for the tree to branch on, and the
+//! trees' placement subtree returns a bar it could not place to the source bin.
 
 mod primitives_support;
 
@@ -142,6 +143,97 @@ fn a_pre_push_collision_is_a_failure_named_collision() {
     assert_eq!(status, Status::Failure);
     assert_eq!(why.as_deref(), Some("collision"));
     assert_eq!((pushes, transfers), (1, 0));
+}
+
+/// The placement subtree of the trees (`trees/subtrees/place.yaml`) with its red edge
+/// "placement failed, object still on the cup".
+const RETURN_TREE: &str = r#"
+main: Main
+include: [subtrees/place.yaml]
+trees:
+  Main:
+    Sequence:
+      children:
+        - Pick: { pick_point: "{pick}", object: "{object}", object_from_tool: "{object_from_tool}", reason: "{reason}" }
+        - SubTree: { tree: PlaceWithPush, _autoremap: true }
+"#;
+
+/// A bar carried to an occupied target finds no room: the subtree fails with the push's
+/// reason, and the bar is back in the source bin, off the cup (before this edge the bar stayed
+/// on the cup while the next attempt sensed the source bin).
+#[test]
+fn a_placement_that_finds_no_room_returns_the_bar_to_the_source_bin() {
+    let scene = scene();
+    let model = soap_bar();
+    let arrangement = Arrangement::for_target(&scene, &scene.targets[0]).expect("arrangement");
+    let source = scene.bin("source").cloned().expect("source bin");
+    let bench = Bench::new(scene, 3);
+    for target in arrangement.targets.iter().take(8) {
+        bench.add(&model, target);
+    }
+    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.0, 0.0, 0.016));
+    let bar = bench.add(&model, &Pose::from_parts(start, UnitQuaternion::identity()));
+    bench.settle(0.5);
+    let truth = bench.pose(bar);
+    let pick = PickPoint {
+        position: truth * Point3::new(0.0, 0.0, model.size.z / 2.0),
+        normal: Vector3::z(),
+        flat_radius: 0.02,
+        score: 1.0,
+    };
+
+    let registry = tightpack::builtin_registry();
+    let name = concat!(env!("CARGO_MANIFEST_DIR"), "/trees/place_test.yaml");
+    let mut tree = TreeLoader::new(&registry)
+        .load_str(RETURN_TREE, name)
+        .expect("the tree loads");
+    tree.resources_mut().insert(bench.workcell.clone());
+    let bb = tree.blackboard_mut();
+    bb.set(ScopeId::ROOT, "pick", pick).expect("pick");
+    bb.set(ScopeId::ROOT, "object", estimate(9, &truth))
+        .expect("object");
+    // The first target, where a bar already lies.
+    bb.set(ScopeId::ROOT, "target", arrangement.targets[0])
+        .expect("target");
+    bb.set(ScopeId::ROOT, "model", "soap".to_string())
+        .expect("model");
+    bb.set(ScopeId::ROOT, "target_bin", "target".to_string())
+        .expect("bin");
+    bb.set(ScopeId::ROOT, "push_epsilon", 0.0125).expect("ε");
+    bb.set(ScopeId::ROOT, "push_h_fraction", 0.25).expect("h");
+    bb.set(ScopeId::ROOT, "source_bin_pose", source.base_from_bin)
+        .expect("source pose");
+    let start_time = bench.world.lock().expect("world").time();
+    let mut clock = BenchClock {
+        world: bench.world.clone(),
+        start: start_time,
+    };
+    let outcome = Executor::new()
+        .rate_hz(60.0)
+        .max_ticks(60 * 120)
+        .run(&mut tree, &mut clock, None)
+        .expect("the clock runs");
+    let reason = tree
+        .blackboard()
+        .get::<String>(ScopeId::ROOT, "reason")
+        .ok();
+    assert_eq!(outcome.status, Status::Failure);
+    assert_eq!(reason.as_deref(), Some("no_room"));
+    bench.settle(1.0);
+    let attached = bench
+        .workcell
+        .suction
+        .lock()
+        .expect("suction")
+        .is_attached();
+    assert!(!attached, "the bar is still on the cup");
+    let at = Point3::from(bench.pose(bar).translation.vector);
+    assert!(
+        source.contains(&at, 0.0),
+        "the bar is at {at}, not in the source bin"
+    );
+    let c = *bench.workcell.counters.lock().expect("counters");
+    assert_eq!((c.pushes, c.transfers), (1, 0));
 }
 
 const V5_TREE: &str = r#"
