@@ -6,7 +6,7 @@
 mod primitives_support;
 
 use primitives_support::{Bench, BenchClock, Noise};
-use tightpack_bt::{Executor, ScopeId, Status, TreeLoader};
+use tightpack_bt::{Executor, ScopeId, Status, Tree, TreeLoader};
 use tightpack_sim::reference_scene::{reference_scene, soap_bar};
 use tightpack_workcell::metrics::adi;
 use tightpack_workcell::nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
@@ -32,6 +32,21 @@ trees:
         - Transfer: { target: "{target}", object_from_tool: "{offset}", reason: "{why}" }
         - AdaptivePush: { target: "{target}", object_from_tool: "{offset}", CLOUD epsilon: "{epsilon}", reason: "{why}", detail: "{detail}" }
 "#;
+
+/// Ticks `tree` at 60 Hz for at most `max_ticks`, the bench's physics stepping between ticks.
+fn execute(bench: &Bench, tree: &mut Tree, max_ticks: u64) -> Status {
+    let start = bench.world.lock().expect("world").time();
+    let mut clock = BenchClock {
+        world: bench.world.clone(),
+        start,
+    };
+    Executor::new()
+        .rate_hz(60.0)
+        .max_ticks(max_ticks)
+        .run(tree, &mut clock, None)
+        .expect("the clock runs")
+        .status
+}
 
 fn estimate(index: u32, pose: &Pose) -> ObjectEstimate {
     ObjectEstimate {
@@ -95,20 +110,11 @@ fn run(
     bb.set(ScopeId::ROOT, "placed", placed).expect("placed");
     bb.set(ScopeId::ROOT, "cloud", cloud).expect("cloud");
     bb.set(ScopeId::ROOT, "epsilon", epsilon).expect("epsilon");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(60 * 120)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
+    let outcome = execute(&bench, &mut tree, 60 * 120);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
     let c = *bench.workcell.counters.lock().expect("counters");
     (
-        outcome.status,
+        outcome,
         why,
         adi(&model, &bench.pose(ninth), &arrangement.targets[8]),
         c.picks,
@@ -203,21 +209,12 @@ fn a_placement_that_finds_no_room_returns_the_bar_to_the_source_bin() {
     bb.set(ScopeId::ROOT, "push_h_fraction", 0.25).expect("h");
     bb.set(ScopeId::ROOT, "source_bin_pose", source.base_from_bin)
         .expect("source pose");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(60 * 120)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
+    let outcome = execute(&bench, &mut tree, 60 * 120);
     let reason = tree
         .blackboard()
         .get::<String>(ScopeId::ROOT, "reason")
         .ok();
-    assert_eq!(outcome.status, Status::Failure);
+    assert_eq!(outcome, Status::Failure);
     assert_eq!(reason.as_deref(), Some("no_room"));
     bench.settle(1.0);
     let attached = bench
@@ -264,18 +261,9 @@ fn run_v5_tree(
     tree.blackboard_mut()
         .set(ScopeId::ROOT, "source_cloud", source_cloud)
         .expect("cloud");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(max_ticks)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
+    let outcome = execute(bench, &mut tree, max_ticks);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
-    (outcome.status, why)
+    (outcome, why)
 }
 
 #[test]
@@ -375,21 +363,12 @@ fn place_into(
     bb.set(ScopeId::ROOT, "target", arrangement.targets[slot])
         .expect("target");
     bb.set(ScopeId::ROOT, "cloud", cloud).expect("cloud");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(60 * 120)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
+    let outcome = execute(&bench, &mut tree, 60 * 120);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
     bench.settle(1.0);
     let transfers = bench.workcell.counters.lock().expect("counters").transfers;
     (
-        outcome.status,
+        outcome,
         why,
         adi(&model, &bench.pose(bar), &arrangement.targets[slot]),
         transfers,

@@ -122,19 +122,9 @@ pub fn face_turn(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_models::soap;
+    use tightpack_workcell::Pose;
     use tightpack_workcell::nalgebra::Translation3;
-    use tightpack_workcell::{CuboidModel, FaceAxis, Pose};
-
-    fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
-    }
 
     fn turned(pose: &Pose, degrees: f64) -> Pose {
         let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), degrees.to_radians());

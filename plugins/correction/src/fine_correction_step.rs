@@ -205,19 +205,9 @@ pub fn fine_correction_step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_models::soap;
+    use tightpack_workcell::PointCloud;
     use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion};
-    use tightpack_workcell::{FaceAxis, PointCloud};
-
-    fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
-    }
 
     fn grid_targets(model: &CuboidModel) -> Vec<Pose> {
         (0..9)
@@ -245,6 +235,24 @@ mod tests {
         }
     }
 
+    /// Algorithm 4's step for the soap bar with the default pivot and a level support.
+    fn step(
+        segments: &[TopFaceSegment],
+        targets: &[Pose],
+        params: &FineCorrectionParams,
+        skip: &[usize],
+    ) -> Option<Correction> {
+        fine_correction_step(
+            segments,
+            &soap(),
+            targets,
+            &pivot(),
+            &Vector3::z(),
+            params,
+            skip,
+        )
+    }
+
     fn pivot() -> Point3<f64> {
         Point3::new(-0.135, -0.09, 0.0)
     }
@@ -269,16 +277,7 @@ mod tests {
         // Object 8, farther from the pivot, is off by 8 mm.
         poses[8] = Translation3::new(0.008, 0.0, 0.0) * targets[8];
         let params = FineCorrectionParams::default();
-        let c = fine_correction_step(
-            &scene(&poses),
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &params,
-            &[],
-        )
-        .expect("a correction");
+        let c = step(&scene(&poses), &targets, &params, &[]).expect("a correction");
         assert_eq!(c.kind, CorrectionKind::Push);
         assert_eq!((c.segment, c.target), (4, 4));
         assert!((c.tilt - 8f64.to_radians()).abs() < 1e-9);
@@ -293,12 +292,9 @@ mod tests {
         let targets = grid_targets(&model);
         let mut poses = targets.clone();
         poses[8] = Translation3::new(0.008, 0.006, 0.0) * targets[8];
-        let c = fine_correction_step(
+        let c = step(
             &scene(&poses),
-            &model,
             &targets,
-            &pivot(),
-            &Vector3::z(),
             &FineCorrectionParams::default(),
             &[],
         )
@@ -326,12 +322,9 @@ mod tests {
             targets[8].translation * Translation3::new(0.003, -0.002, 0.0),
             turn * targets[8].rotation,
         );
-        let c = fine_correction_step(
+        let c = step(
             &scene(&poses),
-            &model,
             &targets,
-            &pivot(),
-            &Vector3::z(),
             &FineCorrectionParams::default(),
             &[],
         )
@@ -353,15 +346,7 @@ mod tests {
             ..FineCorrectionParams::default()
         };
         let segments = scene(&poses);
-        let none = fine_correction_step(
-            &segments,
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &never,
-            &[],
-        );
+        let none = step(&segments, &targets, &never, &[]);
         assert_eq!(none, None);
     }
 
@@ -374,28 +359,10 @@ mod tests {
         poses[1] = Translation3::new(0.0, -0.007, 0.0) * targets[1];
         let params = FineCorrectionParams::default();
         let segments = scene(&poses);
-        let c = fine_correction_step(
-            &segments,
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &params,
-            &[],
-        )
-        .expect("a correction");
+        let c = step(&segments, &targets, &params, &[]).expect("a correction");
         assert_eq!(c.target, 1);
         // With target 1 at its cap, the next one is taken.
-        let c = fine_correction_step(
-            &segments,
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &params,
-            &[1],
-        )
-        .expect("a correction");
+        let c = step(&segments, &targets, &params, &[1]).expect("a correction");
         assert_eq!(c.target, 8);
     }
 
@@ -412,12 +379,9 @@ mod tests {
         let mut poses = poses;
         poses[3] = Pose::from_parts(poses[3].translation, tilt);
         assert!(
-            fine_correction_step(
+            step(
                 &scene(&poses),
-                &model,
                 &targets,
-                &pivot(),
-                &Vector3::z(),
                 &FineCorrectionParams::default(),
                 &[]
             )
@@ -469,25 +433,14 @@ mod tests {
         let segments = partly_seen(&poses);
         let target_face = FaceRectangle::top_face(&model, &targets[0]);
         assert!(crate::hausdorff(&target_face, &segments[0].cloud.points).unwrap_or(0.0) > 0.02);
-        let c = fine_correction_step(
-            &segments,
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &FineCorrectionParams::default(),
-            &[],
-        );
+        let c = step(&segments, &targets, &FineCorrectionParams::default(), &[]);
         assert_eq!(c, None);
         // Seen in part, an offset bar is still pulled back by its offset.
         let mut poses = poses;
         poses[8] = Translation3::new(0.0, 0.007, 0.0) * targets[8];
-        let c = fine_correction_step(
+        let c = step(
             &partly_seen(&poses),
-            &model,
             &targets,
-            &pivot(),
-            &Vector3::z(),
             &FineCorrectionParams::default(),
             &[],
         )
@@ -511,15 +464,7 @@ mod tests {
         points.extend(FaceRectangle::top_face(&model, &targets[1]).samples(20));
         both.cloud = PointCloud::from_points(points);
         both.centroid = both.cloud.centroid().expect("points");
-        let c = fine_correction_step(
-            &[both],
-            &model,
-            &targets,
-            &pivot(),
-            &Vector3::z(),
-            &FineCorrectionParams::default(),
-            &[],
-        );
+        let c = step(&[both], &targets, &FineCorrectionParams::default(), &[]);
         assert_eq!(c, None);
     }
 }

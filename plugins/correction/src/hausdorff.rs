@@ -103,19 +103,8 @@ pub fn hausdorff(target_face: &FaceRectangle, segment: &[Point3<f64>]) -> Option
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tightpack_workcell::FaceAxis;
+    use crate::test_models::soap;
     use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion};
-
-    pub(crate) fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
-    }
 
     #[test]
     fn a_shifted_face_is_as_far_as_the_shift() {

@@ -82,19 +82,9 @@ pub fn visible_offset(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_models::soap;
+    use tightpack_workcell::Pose;
     use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion};
-    use tightpack_workcell::{CuboidModel, FaceAxis, Pose};
-
-    fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
-    }
 
     /// The points of `face` whose first coordinate is below `keep` of its edge (a strip of the
     /// rest hidden), with ±4 mm of depth noise.
