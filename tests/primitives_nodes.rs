@@ -10,8 +10,10 @@ use tightpack_bt::{Executor, ScopeId, Status, Tree, TreeLoader};
 use tightpack_sim::reference_scene::{reference_scene, soap_bar};
 use tightpack_workcell::metrics::adi;
 use tightpack_workcell::nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
-use tightpack_workcell::scene::Scene;
-use tightpack_workcell::{Arrangement, Face, ObjectEstimate, PickPoint, PointCloud, Pose};
+use tightpack_workcell::scene::{Bin, Scene};
+use tightpack_workcell::{
+    Arrangement, CuboidModel, Face, ObjectEstimate, PickPoint, PointCloud, Pose,
+};
 
 fn scene() -> Scene {
     let mut scene = reference_scene(9);
@@ -46,6 +48,24 @@ fn execute(bench: &Bench, tree: &mut Tree, max_ticks: u64) -> Status {
         .run(tree, &mut clock, None)
         .expect("the clock runs")
         .status
+}
+
+/// A bar dropped onto the source bin's floor and settled; its index.
+fn bar_in_source_bin(bench: &Bench, source: &Bin, model: &CuboidModel) -> usize {
+    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.0, 0.0, 0.016));
+    let bar = bench.add(model, &Pose::from_parts(start, UnitQuaternion::identity()));
+    bench.settle(0.5);
+    bar
+}
+
+/// The pick point at the centre of the top face of a bar lying flat at `pose`.
+fn top_pick_point(pose: &Pose, model: &CuboidModel) -> PickPoint {
+    PickPoint {
+        position: pose * Point3::new(0.0, 0.0, model.size.z / 2.0),
+        normal: Vector3::z(),
+        flat_radius: 0.02,
+        score: 1.0,
+    }
 }
 
 fn estimate(index: u32, pose: &Pose) -> ObjectEstimate {
@@ -83,17 +103,10 @@ fn run(
         bench.add(&model, &pose);
         placed.push(estimate(k as u32, &pose));
     }
-    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.0, 0.0, 0.016));
-    let ninth = bench.add(&model, &Pose::from_parts(start, UnitQuaternion::identity()));
-    bench.settle(0.5);
+    let ninth = bar_in_source_bin(&bench, &source, &model);
     let truth = bench.pose(ninth);
     let seen = Translation3::from(bias) * truth;
-    let pick = PickPoint {
-        position: seen * Point3::new(0.0, 0.0, model.size.z / 2.0),
-        normal: Vector3::z(),
-        flat_radius: 0.02,
-        score: 1.0,
-    };
+    let pick = top_pick_point(&seen, &model);
     let cloud = PointCloud::from_points(bench.cloud(&target_bin, 0.003));
 
     let registry = tightpack::builtin_registry();
@@ -177,16 +190,9 @@ fn a_placement_that_finds_no_room_returns_the_bar_to_the_source_bin() {
     for target in arrangement.targets.iter().take(8) {
         bench.add(&model, target);
     }
-    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.0, 0.0, 0.016));
-    let bar = bench.add(&model, &Pose::from_parts(start, UnitQuaternion::identity()));
-    bench.settle(0.5);
+    let bar = bar_in_source_bin(&bench, &source, &model);
     let truth = bench.pose(bar);
-    let pick = PickPoint {
-        position: truth * Point3::new(0.0, 0.0, model.size.z / 2.0),
-        normal: Vector3::z(),
-        flat_radius: 0.02,
-        score: 1.0,
-    };
+    let pick = top_pick_point(&truth, &model);
 
     let registry = tightpack::builtin_registry();
     let name = concat!(env!("CARGO_MANIFEST_DIR"), "/trees/place_test.yaml");
@@ -339,16 +345,9 @@ fn place_into(
     for target in arrangement.targets.iter().take(neighbours) {
         bench.add(&model, &(Translation3::new(0.0, 0.0, 0.0005) * target));
     }
-    let start = Translation3::from(source.floor_centre().coords + Vector3::new(0.0, 0.0, 0.016));
-    let bar = bench.add(&model, &Pose::from_parts(start, UnitQuaternion::identity()));
-    bench.settle(0.5);
+    let bar = bar_in_source_bin(&bench, &source, &model);
     let truth = bench.pose(bar);
-    let pick = PickPoint {
-        position: truth * Point3::new(0.0, 0.0, model.size.z / 2.0),
-        normal: Vector3::z(),
-        flat_radius: 0.02,
-        score: 1.0,
-    };
+    let pick = top_pick_point(&truth, &model);
     let cloud = PointCloud::from_points(bench.cloud(&target_bin, 0.003));
     let yaml = PLACE_TREE.replace("PLACER", placer);
     let registry = tightpack::builtin_registry();
