@@ -42,12 +42,13 @@ bins:
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
   - name: target_toothpaste
-    # 3 toothpaste boxes side by side on their wide face (3 x 45 mm by 190 mm), 2 mm of
-    # clearance per box across and 1 cm at each end (as the toothpaste demo: the in-hand yaw
-    # error moves the ends of a long box); the third bin, 80 degrees round from x, is still
-    # inside the 40-70 cm annulus of top-down picks.
+    # 3 toothpaste boxes side by side on their wide face (3 x 45 mm by 190 mm), 5 mm apart
+    # (the target's `gap`, as in the toothpaste demo: touching boxes leave the middle cell no
+    # room for a push), 2.5 mm to the side walls and 1 cm at each end (the in-hand yaw error
+    # moves the ends of a long box); the third bin, 80 degrees round from x, is still inside
+    # the 40-70 cm annulus of top-down picks.
     pose: {position: [0.0955, 0.5416, 0.005], yaw: 80 deg}
-    inner_size: [0.141, 0.21, 0.08]
+    inner_size: [0.15, 0.21, 0.08]
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
 
@@ -64,7 +65,8 @@ targets:
     object: toothpaste
     face: z
     layers: 1
-    gap: 0
+    # 5 mm between neighbours: the room a push needs beside a placed box.
+    gap: 0.005
   - bin: target_soap
     object: soap
     face: z
