@@ -178,7 +178,7 @@ fn the_toothpaste_demo_packs_its_four_boxes() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): on seeds 0-4 narrow face places 1-3 of 4 (the 63° wrist tilt onto a narrow face is out of the arm's reach at most patches), heterogeneous 1-2 of 7, no clearance 0-1 of 9 within ε (7-8 transferred), toothpaste 4 of 4 on seeds 1 and 4 only (19 cm boxes the arm cannot topple near the walls); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): on seeds 0-4 narrow face places 1-3 of 4 (the 63° wrist tilt onto a narrow face is out of the arm's reach at most patches), heterogeneous 2-5 of 7, no clearance 0-1 of 9 within ε (7-8 transferred), toothpaste 4 of 4 on seeds 1 and 4 only (19 cm boxes the arm cannot topple near the walls); run with `cargo test --test e2e_trees -- --ignored`"]
 fn every_other_demo_succeeds() {
     for (tree, scene) in [
         (
