@@ -6,6 +6,10 @@
 //! not covered by another object (what a camera would see on top), perturbs each pose with the
 //! workcell's [`PerceptionNoise`], and reports the same [`ObjectEstimate`]s as camera sensing,
 //! with the up face sampled as the estimate's cloud so that pick-point search works unchanged.
+//! The cloud is sampled on the *true* face: the noise is on the reported pose, not on what a
+//! camera shows, so the pick point's local search over the cloud (the paper's "local search …
+//! that maximizes the planar pickable neighbourhood under the suction cup") finds where the
+//! face really is.
 
 use rand::Rng;
 use tightpack_workcell::hardware::TrueObject;
@@ -95,20 +99,19 @@ impl NoisyOracle {
                 continue;
             }
             let perceived = self.noise.perturb(&pose, rng);
-            let up = model.up_face(&perceived);
             let [a, b] = CuboidModel::in_plane_axes(up.axis);
             let (na, nb) = (
                 ((2.0 * h[a.index()] / self.sample_spacing) as usize).max(2),
                 ((2.0 * h[b.index()] / self.sample_spacing) as usize).max(2),
             );
-            let normal = perceived.rotation * up.normal();
+            let normal = pose.rotation * up.normal();
             let mut points = Vec::with_capacity(na * nb);
             for i in 0..na {
                 for j in 0..nb {
                     let mut q = up.normal() * h[up.axis.index()];
                     q[a.index()] = (i as f64 + 0.5) / na as f64 * 2.0 * h[a.index()] - h[a.index()];
                     q[b.index()] = (j as f64 + 0.5) / nb as f64 * 2.0 * h[b.index()] - h[b.index()];
-                    points.push(perceived * Point3::from(q));
+                    points.push(pose * Point3::from(q));
                 }
             }
             let mean_z = points.iter().map(|p| p.z).sum::<f64>() / points.len() as f64;
@@ -116,7 +119,7 @@ impl NoisyOracle {
                 model: model.name.clone(),
                 segment: object.index as u32,
                 base_from_object: perceived,
-                up_face: up,
+                up_face: model.up_face(&perceived),
                 confidence: 1.0,
                 mean_z,
                 pixel_count: 0,
@@ -128,5 +131,52 @@ impl NoisyOracle {
             });
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use tightpack_workcell::Pose;
+    use tightpack_workcell::scene::Scene;
+
+    /// The paper's noise is on the reported pose; the cloud is what a camera would show, the
+    /// true face (before, it was sampled at the perturbed pose, and the pick point's local
+    /// search could not find the real face: under high noise the cup landed over an edge).
+    #[test]
+    fn the_pose_is_perturbed_and_the_cloud_lies_on_the_true_face() {
+        let scene = Scene::default_embedded();
+        let model = scene.model("soap").cloned().expect("the soap bar");
+        let bin = scene.bin(&scene.source_bin).expect("a source bin");
+        let truth = bin.base_from_bin * Pose::translation(0.0, 0.0, model.size.z / 2.0);
+        let objects = [TrueObject {
+            index: 0,
+            model: "soap".into(),
+            base_from_object: truth,
+        }];
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let estimates = NoisyOracle::new(PerceptionNoise::HIGH).estimates(
+            &objects,
+            std::slice::from_ref(&model),
+            bin,
+            &mut rng,
+        );
+        let [estimate] = estimates.as_slice() else {
+            panic!("one estimate, got {}", estimates.len());
+        };
+        let moved =
+            (estimate.base_from_object.translation.vector - truth.translation.vector).norm();
+        assert!(moved > 1e-3, "the pose is perturbed ({moved} m)");
+        let top = model.size.z / 2.0;
+        for p in &estimate.cloud.points {
+            let q = truth.inverse_transform_point(p);
+            assert!((q.z - top).abs() < 1e-9, "{q}");
+            assert!(
+                q.x.abs() <= model.size.x / 2.0 && q.y.abs() <= model.size.y / 2.0,
+                "{q}"
+            );
+        }
     }
 }
