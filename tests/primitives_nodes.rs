@@ -5,8 +5,8 @@
 
 mod primitives_support;
 
-use primitives_support::{Bench, BenchClock, Noise};
-use tightpack_bt::{Executor, ScopeId, Status, Tree, TreeLoader};
+use primitives_support::{Bench, Noise};
+use tightpack_bt::{ScopeId, Status, TreeLoader};
 use tightpack_sim::reference_scene::{reference_scene, soap_bar};
 use tightpack_workcell::metrics::adi;
 use tightpack_workcell::nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
@@ -34,21 +34,6 @@ trees:
         - Transfer: { target: "{target}", object_from_tool: "{offset}", reason: "{why}" }
         - AdaptivePush: { target: "{target}", object_from_tool: "{offset}", CLOUD epsilon: "{epsilon}", reason: "{why}", detail: "{detail}" }
 "#;
-
-/// Ticks `tree` at 60 Hz for at most `max_ticks`, the bench's physics stepping between ticks.
-fn execute(bench: &Bench, tree: &mut Tree, max_ticks: u64) -> Status {
-    let start = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start,
-    };
-    Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(max_ticks)
-        .run(tree, &mut clock, None)
-        .expect("the clock runs")
-        .status
-}
 
 /// A bar dropped onto the source bin's floor and settled; its index.
 fn bar_in_source_bin(bench: &Bench, source: &Bin, model: &CuboidModel) -> usize {
@@ -123,7 +108,7 @@ fn run(
     bb.set(ScopeId::ROOT, "placed", placed).expect("placed");
     bb.set(ScopeId::ROOT, "cloud", cloud).expect("cloud");
     bb.set(ScopeId::ROOT, "epsilon", epsilon).expect("epsilon");
-    let outcome = execute(&bench, &mut tree, 60 * 120);
+    let outcome = bench.run_tree(&mut tree, 60 * 120);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
     let c = *bench.workcell.counters.lock().expect("counters");
     (
@@ -215,7 +200,7 @@ fn a_placement_that_finds_no_room_returns_the_bar_to_the_source_bin() {
     bb.set(ScopeId::ROOT, "push_h_fraction", 0.25).expect("h");
     bb.set(ScopeId::ROOT, "source_bin_pose", source.base_from_bin)
         .expect("source pose");
-    let outcome = execute(&bench, &mut tree, 60 * 120);
+    let outcome = bench.run_tree(&mut tree, 60 * 120);
     let reason = tree
         .blackboard()
         .get::<String>(ScopeId::ROOT, "reason")
@@ -267,7 +252,7 @@ fn run_v5_tree(
     tree.blackboard_mut()
         .set(ScopeId::ROOT, "source_cloud", source_cloud)
         .expect("cloud");
-    let outcome = execute(bench, &mut tree, max_ticks);
+    let outcome = bench.run_tree(&mut tree, max_ticks);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
     (outcome, why)
 }
@@ -362,7 +347,7 @@ fn place_into(
     bb.set(ScopeId::ROOT, "target", arrangement.targets[slot])
         .expect("target");
     bb.set(ScopeId::ROOT, "cloud", cloud).expect("cloud");
-    let outcome = execute(&bench, &mut tree, 60 * 120);
+    let outcome = bench.run_tree(&mut tree, 60 * 120);
     let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
     bench.settle(1.0);
     let transfers = bench.workcell.counters.lock().expect("counters").transfers;

@@ -11,10 +11,10 @@
 
 mod primitives_support;
 
-use primitives_support::{Bench, BenchClock};
+use primitives_support::Bench;
 use tightpack_bt::{
-    BuildError, Executor, NodeError, NodeSpec, Output, Port, PortBinder, PortDirection, PortType,
-    ScopeId, Status, SyncAction, TickContext, TreeLoader,
+    BuildError, NodeError, NodeSpec, Output, Port, PortBinder, PortDirection, PortType, ScopeId,
+    Status, SyncAction, TickContext, TreeLoader,
 };
 use tightpack_correction::{FaceRectangle, hausdorff, nearest_target};
 use tightpack_sim::reference_scene::{reference_scene, soap_bar};
@@ -101,17 +101,8 @@ fn run_tree(
         .expect("the tree loads");
     tree.resources_mut().insert(bench.workcell.clone());
     entries(tree.blackboard_mut());
-    let start = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(60 * 300)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
-    (outcome.status, tree)
+    let outcome = bench.run_tree(&mut tree, 60 * 300);
+    (outcome, tree)
 }
 
 const PICK_TREE: &str = r#"

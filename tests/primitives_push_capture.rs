@@ -6,8 +6,8 @@
 
 mod primitives_support;
 
-use primitives_support::{Bench, BenchClock};
-use tightpack_bt::{Executor, ScopeId, Status, TreeLoader};
+use primitives_support::Bench;
+use tightpack_bt::{ScopeId, Status, TreeLoader};
 use tightpack_workcell::metrics::adi;
 use tightpack_workcell::nalgebra::{Point3, Translation3, Vector3};
 use tightpack_workcell::scene::Scene;
@@ -85,16 +85,7 @@ fn place_next(filled: usize, capture_before_transfer: bool) -> (Status, String, 
     bb.set(ScopeId::ROOT, "object", estimate(9, &truth))
         .expect("object");
     bb.set(ScopeId::ROOT, "placed", placed).expect("placed");
-    let start_time = bench.world.lock().expect("world").time();
-    let mut clock = BenchClock {
-        world: bench.world.clone(),
-        start: start_time,
-    };
-    let outcome = Executor::new()
-        .rate_hz(60.0)
-        .max_ticks(60 * 120)
-        .run(&mut tree, &mut clock, None)
-        .expect("the clock runs");
+    let outcome = bench.run_tree(&mut tree, 60 * 120);
     let text = |key: &str| {
         tree.blackboard()
             .get::<String>(ScopeId::ROOT, key)
@@ -102,7 +93,7 @@ fn place_next(filled: usize, capture_before_transfer: bool) -> (Status, String, 
     };
     let why = format!("{}: {}", text("why"), text("detail"));
     (
-        outcome.status,
+        outcome,
         why,
         adi(&model, &bench.pose(next), &arrangement.targets[filled]),
     )

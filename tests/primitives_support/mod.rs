@@ -176,6 +176,24 @@ impl Noise {
     }
 }
 
+impl Bench {
+    /// Ticks `tree` at 60 Hz for at most `max_ticks`, physics stepping between ticks (the
+    /// tree's run as the simulated backend executes it for the CLI).
+    pub fn run_tree(&self, tree: &mut tightpack_bt::Tree, max_ticks: u64) -> tightpack_bt::Status {
+        let start = self.world.lock().expect("world").time();
+        let mut clock = BenchClock {
+            world: self.world.clone(),
+            start,
+        };
+        tightpack_bt::Executor::new()
+            .rate_hz(60.0)
+            .max_ticks(max_ticks)
+            .run(tree, &mut clock, None)
+            .expect("the clock runs")
+            .status
+    }
+}
+
 /// A clock that steps the bench's physics between ticks (what the simulated backend's clock
 /// does for the CLI).
 pub struct BenchClock {
