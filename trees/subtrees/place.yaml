@@ -84,18 +84,6 @@ trees:
         - ForceFailure:
             child:
               SubTree: { tree: ReturnHeld, _autoremap: true }
-  # No-clearance containers: tight push-place (Algorithm 3), leaning on the compliant walls.
-  TightPlace:
-    Fallback:
-      name: place_or_return
-      children:
-        - Sequence:
-            children:
-              - Transfer: { target: "{target}", model: "{model}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
-              - TightPushPlace: { target: "{target}", model: "{model}", bin: "{target_bin}", object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
-        - ForceFailure:
-            child:
-              SubTree: { tree: ReturnHeld, _autoremap: true }
   # V5 baseline: drop from above the target centre, no orientation adjustment. `Transfer` gets
   # no held offset, so it ends above the target's centre with the tool as the pick left it
   # (turning the object into the target's orientation would be the pose-aware pipeline, and
