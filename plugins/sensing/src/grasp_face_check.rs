@@ -8,8 +8,14 @@
 //! against the cup is the model face whose outward normal points back along the tool axis; a
 //! top-down placement on the target face class needs the cup on a face of that same class,
 //! otherwise the object was picked by the wrong face and must be toppled.
+//!
+//! A box hangs from the face it is held by, so how far its points reach below the lip measures
+//! that face's class directly (the soap: 30, 60 or 90 mm). Seen end-on, a bar held by its
+//! narrow side shows little more than one 60 x 30 mm end, and the cuboid fit may turn it to
+//! hang by that end (90 mm); an estimate whose hanging height its own points contradict is not
+//! trusted.
 
-use tightpack_workcell::nalgebra::Point3;
+use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::{CuboidModel, Face, FaceAxis, ObjectEstimate, Pose, RgbdFrame};
 
 use crate::{
@@ -34,6 +40,9 @@ pub struct GraspFaceCheck {
     /// Largest distance (metres) from the lip to the estimated object's surface for the
     /// estimate to be the held object.
     pub max_lip_distance: f64,
+    /// Largest difference (metres) between an estimate's hanging height (the model's height on
+    /// the face against the cup) and how far its points reach below the lip.
+    pub height_tolerance: f64,
     /// Pose estimation.
     pub estimator: CuboidPoseEstimator,
 }
@@ -47,6 +56,7 @@ impl Default for GraspFaceCheck {
             search_margin: 0.02,
             min_pixels: 150,
             max_lip_distance: 0.015,
+            height_tolerance: 0.012,
             estimator: CuboidPoseEstimator::default(),
         }
     }
@@ -69,7 +79,8 @@ impl GraspFaceCheck {
     /// Checks which face of `model` the cup at `base_from_tool` holds, in `frame`.
     ///
     /// Fails with [`SensingError::NoHeldObject`] when nothing fitting the model hangs below
-    /// the cup.
+    /// the cup, and with [`SensingError::HeldObjectUnclear`] when every fit near the lip hangs
+    /// by a face its points contradict.
     pub fn check(
         &self,
         frame: &RgbdFrame,
@@ -95,6 +106,7 @@ impl GraspFaceCheck {
         // The tool cuts the held object's visible faces into parts that no segmenter can join;
         // the whole crop, taken as one instance, is the held object when nothing else is near.
         let all: Vec<usize> = (0..cloud.len()).filter(|&i| cloud.valid[i]).collect();
+        let crop: Vec<Point3<f64>> = all.iter().map(|&i| cloud.points[i]).collect();
         if all.len() >= self.min_pixels {
             segments.push(crate::InstanceSegment {
                 id: segments.len() as u32,
@@ -103,35 +115,51 @@ impl GraspFaceCheck {
             });
         }
         let lip = Point3::from(base_from_tool.translation.vector);
-        let axis = base_from_tool.rotation * tightpack_workcell::nalgebra::Vector3::z();
-        let held = segments
+        let axis = base_from_tool.rotation * Vector3::z();
+        let near_lip: Vec<(ObjectEstimate, Face, f64)> = segments
             .iter()
             .filter_map(|s| self.estimator.estimate(&cloud, s, model))
-            .map(|e| {
+            .filter(|e| {
                 // Distance from the lip to the object's surface, along the tool axis.
                 let q = e.base_from_object.inverse_transform_point(&lip);
                 let (on_surface, _) = crate::closest_on_box(&model.half_extents(), &q);
-                ((q - on_surface).norm(), e)
+                (q - on_surface).norm() <= self.max_lip_distance
             })
-            .filter(|(d, _)| *d <= self.max_lip_distance)
-            // The most confident fit near the lip (the whole crop wins when the tool split the
-            // object's faces, a part wins when something else lies in the crop).
-            .max_by(|a, b| a.1.confidence.total_cmp(&b.1.confidence))
-            .map(|(_, e)| e);
-        let Some(estimate) = held else {
+            .map(|e| {
+                let face = face_against(&e, &axis);
+                let reach = reach_below(&e, model, &crop, &tool_inverse);
+                (e, face, reach)
+            })
+            .collect();
+        if near_lip.is_empty() {
             return Err(SensingError::NoHeldObject {
                 points: cloud.valid_count(),
             });
-        };
-        // The face against the cup: outward normal most nearly along −(tool z).
-        let grasped_face = Face::ALL
-            .into_iter()
-            .max_by(|a, b| {
-                let na = -(estimate.base_from_object.rotation * a.normal()).dot(&axis);
-                let nb = -(estimate.base_from_object.rotation * b.normal()).dot(&axis);
-                na.total_cmp(&nb)
+        }
+        // The most confident fit near the lip whose hanging height its points confirm (the
+        // whole crop wins when the tool split the object's faces, a part wins when something
+        // else lies in the crop).
+        let held = near_lip
+            .iter()
+            .filter(|(_, face, reach)| {
+                (model.height_on(face.axis) - reach).abs() <= self.height_tolerance
             })
-            .unwrap_or(estimate.up_face);
+            .max_by(|a, b| a.0.confidence.total_cmp(&b.0.confidence));
+        let Some((estimate, grasped_face, _)) = held.cloned() else {
+            let (e, face, reach) = near_lip
+                .iter()
+                .max_by(|a, b| a.0.confidence.total_cmp(&b.0.confidence))
+                .cloned()
+                .ok_or(SensingError::NoHeldObject {
+                    points: cloud.valid_count(),
+                })?;
+            return Err(SensingError::HeldObjectUnclear {
+                face: face.name(),
+                height: model.height_on(face.axis),
+                reach,
+                confidence: e.confidence,
+            });
+        };
         Ok(GraspFaceReport {
             wrong_face: grasped_face.axis != target_face,
             grasped_face,
@@ -140,6 +168,51 @@ impl GraspFaceCheck {
         })
     }
 }
+
+/// The face of `estimate` against a cup whose axis (out of the cup) is `axis`: the outward
+/// normal most nearly along −`axis`.
+fn face_against(estimate: &ObjectEstimate, axis: &Vector3<f64>) -> Face {
+    Face::ALL
+        .into_iter()
+        .max_by(|a, b| {
+            let na = -(estimate.base_from_object.rotation * a.normal()).dot(axis);
+            let nb = -(estimate.base_from_object.rotation * b.normal()).dot(axis);
+            na.total_cmp(&nb)
+        })
+        .unwrap_or(estimate.up_face)
+}
+
+/// How far the cropped points that lie in the box of `estimate` (grown by
+/// [`BOX_POINT_MARGIN`]) reach below the lip along the tool axis, metres: the 99th percentile,
+/// so that a few flying pixels at the silhouette do not count. The whole crop, not the
+/// estimate's segment: a fit from the top face alone is judged by the sides it claims too.
+fn reach_below(
+    estimate: &ObjectEstimate,
+    model: &CuboidModel,
+    crop: &[Point3<f64>],
+    tool_from_base: &Pose,
+) -> f64 {
+    let limit = model.half_extents().add_scalar(BOX_POINT_MARGIN);
+    let object_from_base = estimate.base_from_object.inverse();
+    let mut depths: Vec<f64> = crop
+        .iter()
+        .filter(|p| {
+            let q = object_from_base * *p;
+            q.x.abs() <= limit.x && q.y.abs() <= limit.y && q.z.abs() <= limit.z
+        })
+        .map(|p| (tool_from_base * p).z)
+        .collect();
+    if depths.is_empty() {
+        return 0.0;
+    }
+    depths.sort_by(f64::total_cmp);
+    let k = ((depths.len() - 1) as f64 * 0.99).round() as usize;
+    depths[k.min(depths.len() - 1)]
+}
+
+/// How far outside an estimated box a cropped point still belongs to it, metres (the pose
+/// error of a partial view, the SR300's noise).
+const BOX_POINT_MARGIN: f64 = 0.005;
 
 #[cfg(test)]
 mod tests {
@@ -151,15 +224,21 @@ mod tests {
     /// A frame of a soap held under a cup (tool pointing down at `lip`) with `up` against it,
     /// above the empty bin; the tool body is a thin box above the lip.
     fn held_frame(up: FaceAxis, seed: u64) -> (RgbdFrame, Pose) {
+        held_frame_at(up, seed, 0.7, 0.25)
+    }
+
+    /// [`held_frame`] with the soap turned to `yaw` about the vertical and the lip `height`
+    /// above the bin's floor.
+    fn held_frame_at(up: FaceAxis, seed: u64, yaw: f64, height: f64) -> (RgbdFrame, Pose) {
         let bin = source_bin();
         let model = soap();
         let floor = bin.floor_centre();
-        let lip = Point3::new(floor.x + 0.02, floor.y - 0.01, floor.z + 0.25);
+        let lip = Point3::new(floor.x + 0.02, floor.y - 0.01, floor.z + height);
         let tool = tightpack_workcell::pose::top_down_pose(lip.coords, 0.3);
         let h = model.height_on(up);
         let object = Pose::from_parts(
             Translation3::new(lip.x, lip.y, lip.z - h / 2.0),
-            resting(up, 0.7),
+            resting(up, yaw),
         );
         let mut boxes: Vec<RenderBox> = bin
             .boxes()
@@ -228,6 +307,63 @@ mod tests {
             .expect("the held soap is seen");
         assert_eq!(report.grasped_face.axis, FaceAxis::Y);
         assert!(report.wrong_face);
+    }
+
+    /// Seen end-on (the bar turned 150° here), a bar held by its narrow side shows one end and
+    /// little of its sides; the fits turn it to hang by that end, 90 mm, while its points reach
+    /// 60 mm below the lip. Without the height check this read as a wrong face (+x) and the
+    /// tree toppled a bar that was held right.
+    #[test]
+    fn a_fit_its_points_contradict_is_not_trusted() {
+        let (frame, tool) = held_frame_at(FaceAxis::Y, 10, 150f64.to_radians(), 0.25);
+        let err = GraspFaceCheck::default()
+            .check(
+                &frame,
+                &tool,
+                &soap(),
+                FaceAxis::Y,
+                &RegionGrowingSegmenter::default(),
+            )
+            .expect_err("no fit hangs 60 mm");
+        let SensingError::HeldObjectUnclear {
+            face,
+            height,
+            reach,
+            ..
+        } = err
+        else {
+            panic!("{err}");
+        };
+        assert!(face.ends_with('x'), "{face}");
+        assert!((height - 0.09).abs() < 1e-9);
+        assert!((0.05..0.065).contains(&reach), "{reach}");
+    }
+
+    /// Held by its narrow side at every 30° of yaw, the bar is never read as held by another
+    /// face: the check sees the narrow side or, end-on, says it cannot tell.
+    #[test]
+    fn a_bar_held_by_its_narrow_side_is_never_read_as_another_face() {
+        let mut seen = 0;
+        for k in 0..12 {
+            let (frame, tool) =
+                held_frame_at(FaceAxis::Y, 20 + k, k as f64 * 30f64.to_radians(), 0.25);
+            match GraspFaceCheck::default().check(
+                &frame,
+                &tool,
+                &soap(),
+                FaceAxis::Y,
+                &RegionGrowingSegmenter::default(),
+            ) {
+                Ok(report) => {
+                    assert_eq!(report.grasped_face.axis, FaceAxis::Y, "yaw {}°", k * 30);
+                    assert!(!report.wrong_face);
+                    seen += 1;
+                }
+                Err(SensingError::HeldObjectUnclear { .. }) => {}
+                Err(e) => panic!("yaw {}°: {e}", k * 30),
+            }
+        }
+        assert!(seen >= 9, "{seen} of 12 seen");
     }
 
     #[test]

@@ -64,6 +64,22 @@ pub enum SensingError {
         /// Points found below the cup.
         points: usize,
     },
+    /// Every fit of the held object hangs by a face its own points contradict.
+    #[error(
+        "the held object is unclear: the best fit hangs by face {face} ({:.0} mm below the lip), its points reach {:.0} mm (confidence {confidence:.2})",
+        height * 1000.0,
+        reach * 1000.0
+    )]
+    HeldObjectUnclear {
+        /// The face the most confident fit is held by, `+x` … `-z`.
+        face: &'static str,
+        /// The model's height on that face, metres.
+        height: f64,
+        /// How far the fit's points reach below the lip, metres.
+        reach: f64,
+        /// The fit's confidence.
+        confidence: f64,
+    },
     /// A required input was missing from the scene.
     #[error("{0}")]
     Scene(String),
