@@ -12,8 +12,10 @@
 #
 # `NextTarget` gets the objects sensed in the target bin, so a misplaced object leaves its
 # target open for the next one (and for the fine correction), and several target bins (the
-# heterogeneous demo) each fill from their own first target. A bin in which the camera sees
-# nothing is an empty list (`no_objects`, seeded by the simulated workcell).
+# heterogeneous demo) each fill from their own first target. When sensing finds no object
+# (the empty bin, or standing bars whose touching tops merge into one segment that sensing's
+# filters drop) the list is empty (`no_objects`, seeded by the simulated workcell) and the
+# bin's cloud alone shows which targets are filled.
 trees:
   PackingLoop:
     Sequence:
@@ -36,9 +38,9 @@ trees:
                                 children:
                                   # The bin's cloud shows what stands on each target even where
                                   # segmentation merges touching objects; the objects give Eq. 1.
-                                  - Sequence:
+                                  - CaptureBinCloud: { bin: "{target_bin}", cloud: "{target_bin_cloud}", reason: "{reason}", detail: "{detail}" }
+                                  - IfThenElse:
                                       children:
-                                        - CaptureBinCloud: { bin: "{target_bin}", cloud: "{target_bin_cloud}", reason: "{reason}", detail: "{detail}" }
                                         - SenseObjects:
                                             name: sense_target_bin
                                             bin: "{target_bin}"
@@ -47,8 +49,13 @@ trees:
                                             noise: "{@noise}"
                                             seed: "{@seed}"
                                             objects: "{placed_objects}"
-                                  - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", cloud: "{target_bin_cloud}", pose_aware: "{pose_aware}", target: "{target}", reason: "{next_target}" }
-                                  - NextTarget: { bin: "{target_bin}", objects: "{@no_objects}", target: "{target}", reason: "{next_target}" }
+                                        - NextTarget: { bin: "{target_bin}", objects: "{placed_objects}", cloud: "{target_bin_cloud}", pose_aware: "{pose_aware}", target: "{target}", reason: "{next_target}" }
+                                        # No object sensed (the empty bin; or touching objects
+                                        # merged into one segment that sensing's filters drop):
+                                        # the cloud still shows which targets are filled.
+                                        - NextTarget: { bin: "{target_bin}", objects: "{@no_objects}", cloud: "{target_bin_cloud}", pose_aware: "{pose_aware}", target: "{target}", reason: "{next_target}" }
+                                  # No frame of the target bin: the targets after the transfers.
+                                  - NextTarget: { bin: "{target_bin}", target: "{target}", reason: "{next_target}" }
                             # No target left: every one filled (`full`, a success), or every
                             # unfilled one occupied by a misplaced object (`blocked`, a failure).
                             - ForceFailure:
