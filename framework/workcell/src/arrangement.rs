@@ -335,6 +335,10 @@ impl Arrangement {
     /// `min_fraction` of the `cell`-sized squares, overall and in each border strip one cell
     /// wide. An object displaced by more than `inset` + `cell` along a side leaves a border
     /// strip bare, so this accepts objects off the target by about `inset` + `cell` at most.
+    ///
+    /// Only squares in which some point lies, at any height, are judged: a strip along the
+    /// wall on the camera's side is in the wall's shadow (no point at all, where a bared strip
+    /// shows the floor or a neighbour's side). At least half of the footprint must be seen.
     pub fn is_covered(
         &self,
         index: usize,
@@ -358,33 +362,29 @@ impl Arrangement {
         );
         // Squares of at most `cell`, fitted to divide the footprint evenly (no sliver strip).
         let (cell_a, cell_b) = (2.0 * half_a / na as f64, 2.0 * half_b / nb as f64);
-        let mut covered = vec![false; na * nb];
-        for p in points
-            .iter()
-            .filter(|p| (p.z - f.top).abs() <= height_tolerance)
-        {
+        let (mut seen, mut covered) = (vec![false; na * nb], vec![false; na * nb]);
+        for p in points {
             let q = f.object_from_base * p;
             let (u, v) = (q[a] + half_a, q[b] + half_b);
             if u < 0.0 || v < 0.0 || u >= 2.0 * half_a || v >= 2.0 * half_b {
                 continue;
             }
-            let (i, j) = (
-                ((u / cell_a) as usize).min(na - 1),
-                ((v / cell_b) as usize).min(nb - 1),
-            );
-            covered[i * nb + j] = true;
+            let c = ((u / cell_a) as usize).min(na - 1) * nb + ((v / cell_b) as usize).min(nb - 1);
+            seen[c] = true;
+            covered[c] |= (p.z - f.top).abs() <= height_tolerance;
         }
         let fraction = |cells: &mut dyn Iterator<Item = usize>| {
-            let (mut seen, mut all) = (0usize, 0usize);
-            for c in cells {
-                all += 1;
-                seen += usize::from(covered[c]);
+            let (mut at_height, mut judged) = (0usize, 0usize);
+            for c in cells.filter(|c| seen[*c]) {
+                judged += 1;
+                at_height += usize::from(covered[c]);
             }
-            seen as f64 >= min_fraction * all as f64
+            at_height as f64 >= min_fraction * judged as f64
         };
         // The whole footprint, and each of its four border strips on its own: a shifted
         // object bares one strip, which the whole-footprint fraction alone would forgive.
-        fraction(&mut (0..na * nb))
+        2 * seen.iter().filter(|s| **s).count() >= na * nb
+            && fraction(&mut (0..na * nb))
             && fraction(&mut (0..nb))
             && fraction(&mut ((na - 1) * nb..na * nb))
             && fraction(&mut (0..na).map(|i| i * nb))
@@ -577,7 +577,23 @@ mod tests {
         // settings for ε = 1 cm: inset ε/√2 less a 5 mm square).
         let along = target.rotation * Vector3::x() * 0.01;
         let shifted: Vec<Point3<f64>> = top.iter().map(|p| p + along).collect();
-        assert!(!goal.is_covered(0, &shifted, 0.002, 0.005, 0.005, 0.9));
+        let bared: Vec<Point3<f64>> = shifted.iter().chain(&floor).copied().collect();
+        assert!(!goal.is_covered(0, &bared, 0.002, 0.005, 0.005, 0.9));
+        // A 9 mm strip along one end in a wall's shadow (no point at all) is not judged; the
+        // same strip showing the floor is.
+        let end = |p: &Point3<f64>| (target.inverse() * p).x > 0.045 - 0.009;
+        let shadowed: Vec<Point3<f64>> = top.iter().filter(|p| !end(p)).copied().collect();
+        assert!(goal.is_covered(0, &shadowed, 0.002, 0.005, 0.005, 0.9));
+        let floor_end = floor.iter().filter(|p| end(p));
+        let bare_end: Vec<Point3<f64>> = shadowed.iter().chain(floor_end).copied().collect();
+        assert!(!goal.is_covered(0, &bare_end, 0.002, 0.005, 0.005, 0.9));
+        // Nothing seen over most of the footprint: not covered.
+        let corner: Vec<Point3<f64>> = top
+            .iter()
+            .filter(|p| (target.inverse() * *p).x > 0.02)
+            .copied()
+            .collect();
+        assert!(!goal.is_covered(0, &corner, 0.002, 0.005, 0.005, 0.9));
     }
 
     /// Two layers of the default 3 x 3 goal: the upper layer seen in place fills the whole
