@@ -44,7 +44,7 @@ trees:
             wrong_face: "{wrong_face}"
             held_object: "{held_object}"
             reason: "{reason}"
-        # The check could not see the held face (nothing it recognises under the cup, a lost
-        # frame): the pick's estimate, which showed the target face up, stands. Only a face
-        # seen to be wrong fails the check.
+        # The check could not see the held face (nothing it recognises under the cup, only
+        # fits whose hanging height the points contradict, a lost frame): the pick's estimate,
+        # which showed the target face up, stands. Only a face seen to be wrong fails the check.
         - ScriptCondition: { name: check_inconclusive, code: "wrong_face == false" }
