@@ -47,6 +47,30 @@ fn run(options: &EpisodeOptions) -> EpisodeResult {
     r
 }
 
+/// Runs demo `name` (`trees/demos/NAME.yaml` on `assets/scenes/NAME.yaml`) on `seed` with
+/// its trace, and checks that it packs: success, every target within ε, every object
+/// transferred.
+fn packed_demo(name: &str, seed: u64) -> EpisodeResult {
+    let tree = format!("trees/demos/{name}.yaml");
+    let scene = format!("assets/scenes/{name}.yaml");
+    let r = run(&options(&tree, Some(&scene), seed).record_trace(true));
+    assert_eq!(r.status, "success", "{r}");
+    assert_eq!(r.metrics.placed, r.metrics.targets, "{r}");
+    assert_eq!(r.metrics.transferred, r.metrics.targets, "{r}");
+    r
+}
+
+/// How many times a node whose path contains `node` succeeded in the trace of `r`, after the
+/// first tick.
+fn successes_after_start(r: &EpisodeResult, node: &str) -> usize {
+    r.trace_jsonl()
+        .expect("trace")
+        .lines()
+        .filter(|l| l.contains(node) && l.contains("\"to\":\"success\""))
+        .filter(|l| !l.contains("\"tick\":1,"))
+        .count()
+}
+
 /// V1 with sensed perception packs the default bin: all 9 targets within ε (Eq. 1), a tight
 /// grid (volumetric error under 1 %, every object within 5 mm ADI). Seeds 0, 4 and 7 are
 /// three of the seeds 0-9 that pack today (5 of 10 with seeds 1 and 6; `docs/EVALUATION.md` has the
@@ -67,60 +91,6 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
 }
 
 /// The goal: V1 packs every pile, not some. Seeds 2, 3, 5, 8 and 9 stop at 7-8 objects today.
-/// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
-/// 18 x 27 cm bin for nine 60 x 90 mm bars. The cells along the walls have no room for the
-/// adaptive push's margin, so Placement goes on to tight push-place (Algorithm 3) there, and
-/// the trace shows it. Seed 1 packs today (seeds 0-9: 3, 9, 6, 7, 0, 7, 0, 0, 8, 8 of 9).
-#[test]
-fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {
-    let o = options(
-        "trees/demos/no_clearance.yaml",
-        Some("assets/scenes/no_clearance.yaml"),
-        1,
-    )
-    .record_trace(true);
-    let r = run(&o);
-    assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (9, 9), "{r}");
-    assert_eq!(r.metrics.transferred, 9, "{r}");
-    let trace = r.trace_jsonl().expect("trace");
-    let tight = trace
-        .lines()
-        .filter(|l| l.contains("/TightPushPlace[") && l.contains("\"to\":\"success\""))
-        .count();
-    assert!(tight >= 3, "tight push-place placed {tight} objects");
-}
-
-/// The narrow-face demonstration: four bars standing on their 90 x 30 mm side. Seed 1 packs
-/// today (seeds 0-4: 3, 4, 3, 2, 1 of 4; a bar lying flat needs a tip the arm cannot make in
-/// the source bin). Two red edges carry it: the grasp check says it cannot tell rather than
-/// read a bar held by its narrow side, seen end-on, as held by its end (which toppled it off
-/// the right face), and once three bars stand their touching tops merge into one segment that
-/// sensing drops, so the next target comes from the bin's cloud alone (the trace shows it).
-#[test]
-fn the_narrow_face_demo_packs_its_four_bars_standing() {
-    let o = options(
-        "trees/demos/narrow_face.yaml",
-        Some("assets/scenes/narrow_face.yaml"),
-        1,
-    )
-    .record_trace(true);
-    let r = run(&o);
-    assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (4, 4), "{r}");
-    assert_eq!(r.metrics.transferred, 4, "{r}");
-    let trace = r.trace_jsonl().expect("trace");
-    let from_cloud_alone = trace
-        .lines()
-        .filter(|l| l.contains("/IfThenElse[1]/NextTarget[2]") && l.contains("\"to\":\"success\""))
-        .filter(|l| !l.contains("\"tick\":1,"))
-        .count();
-    assert!(
-        from_cloud_alone >= 1,
-        "no target chosen from the cloud alone after the first"
-    );
-}
-
 #[test]
 #[ignore = "known failing (issue 7 open): V1 packs 5 of seeds 0-9 with sensed perception; run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
@@ -207,14 +177,8 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
 /// of each layer is placed by tight push-place once the adaptive push finds no room).
 #[test]
 fn the_multi_layer_demo_packs_both_layers() {
-    let r = run(&options(
-        "trees/demos/multi_layer.yaml",
-        Some("assets/scenes/multi_layer.yaml"),
-        0,
-    ));
-    assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (8, 8), "{r}");
-    assert_eq!(r.metrics.transferred, 8, "{r}");
+    let r = packed_demo("multi_layer", 0);
+    assert_eq!(r.metrics.targets, 8, "{r}");
     assert!(r.metrics.volumetric_error < 0.01, "{r}");
 }
 
@@ -223,29 +187,46 @@ fn the_multi_layer_demo_packs_both_layers() {
 /// and 4 of 0-4).
 #[test]
 fn the_toothpaste_demo_packs_its_four_boxes() {
-    let r = run(&options(
-        "trees/demos/toothpaste.yaml",
-        Some("assets/scenes/toothpaste.yaml"),
-        0,
-    ));
-    assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (4, 4), "{r}");
-    assert_eq!(r.metrics.transferred, 4, "{r}");
+    let r = packed_demo("toothpaste", 0);
+    assert_eq!(r.metrics.targets, 4, "{r}");
 }
 
 /// The heterogeneous demonstration (the paper: the toothpaste boxes first, then the soaps,
-/// into two bins by kind). Seed 0 packs both bins today (seeds 0-4: 7, 7, 6, 4, 7 of 7, seeds 0
-/// and 4 packed; on seed 1 the tree's own view of the last box is just past ε: `blocked`).
+/// into two bins by kind). Seed 0 packs both bins today (seeds 0-4: 7, 7, 6, 5, 7 of 7, seeds
+/// 0, 1 and 4 packed).
 #[test]
 fn the_heterogeneous_demo_packs_both_kinds_into_their_bins() {
-    let r = run(&options(
-        "trees/demos/heterogeneous.yaml",
-        Some("assets/scenes/heterogeneous.yaml"),
-        0,
-    ));
-    assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (7, 7), "{r}");
-    assert_eq!(r.metrics.transferred, 7, "{r}");
+    let r = packed_demo("heterogeneous", 0);
+    assert_eq!(r.metrics.targets, 7, "{r}");
+}
+
+/// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
+/// 18 x 27 cm bin for nine 60 x 90 mm bars. The cells along the walls have no room for the
+/// adaptive push's margin, so Placement goes on to tight push-place (Algorithm 3) there, and
+/// the trace shows it. Seed 1 packs today (seeds 0-9: 3, 9, 7, 7, 0, 7, 3, 7, 8, 8 of 9).
+#[test]
+fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {
+    let r = packed_demo("no_clearance", 1);
+    assert_eq!(r.metrics.targets, 9, "{r}");
+    let tight = successes_after_start(&r, "/TightPushPlace[");
+    assert!(tight >= 3, "tight push-place placed {tight} objects");
+}
+
+/// The narrow-face demonstration: four bars standing on their 90 x 30 mm side. Seed 1 packs
+/// today (seeds 0-4: 3, 4, 3, 2, 1 of 4; a bar lying flat needs a tip the arm cannot make in
+/// the source bin). Two red edges carry it: the grasp check says it cannot tell rather than
+/// read a bar held by its narrow side, seen end-on, as held by its end (which toppled it off
+/// the right face), and once three bars stand their touching tops merge into one segment that
+/// sensing drops, so the next target comes from the bin's cloud alone (the trace shows it).
+#[test]
+fn the_narrow_face_demo_packs_its_four_bars_standing() {
+    let r = packed_demo("narrow_face", 1);
+    assert_eq!(r.metrics.targets, 4, "{r}");
+    let from_cloud_alone = successes_after_start(&r, "/IfThenElse[1]/NextTarget[2]");
+    assert!(
+        from_cloud_alone >= 1,
+        "no target chosen from the cloud alone after the first"
+    );
 }
 
 #[test]
