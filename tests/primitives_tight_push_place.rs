@@ -97,6 +97,7 @@ fn fill_last_cell(seed: u64) -> Result<Outcome, String> {
         push,
         container_height: model.size.z + 0.005,
         wall_band: 0.006,
+        max_wall_force: None,
     };
     let plan = tight_push_place(&cloud, &target, &model, &target_bin, &params)
         .map_err(|e| format!("plan: {e}"))?;

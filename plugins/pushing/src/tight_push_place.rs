@@ -28,6 +28,11 @@ pub struct TightPushPlaceParams {
     pub container_height: f64,
     /// Cloud points closer than this to a wall's inner face belong to the wall, metres.
     pub wall_band: f64,
+    /// The largest force the held object may press a wall with, newtons (`None`: as far as
+    /// the wall gives). The wall pushes back on the held object through the cup, which holds
+    /// it on a spring: pressed harder, the object slides and turns under the cup and lands
+    /// turned, pushing its packed neighbours out of their cells.
+    pub max_wall_force: Option<f64>,
 }
 
 /// What Algorithm 3 returns: the two pushes (`Π`) and how far the walls must give.
@@ -57,6 +62,18 @@ pub fn without_walls(cloud: &[Point3<f64>], bin: &Bin, band: f64) -> Vec<Point3<
         })
         .copied()
         .collect()
+}
+
+/// How far the walls of `bin` may be pressed, metres: their largest deflection, or less where
+/// pressing that far would take more than `max_force` (newtons) at their stiffness.
+pub fn allowed_deflection(bin: &Bin, max_force: Option<f64>) -> f64 {
+    let compliance = &bin.wall_compliance;
+    match max_force {
+        Some(force) if compliance.stiffness > 0.0 => compliance
+            .max_deflection
+            .min(force.max(0.0) / compliance.stiffness),
+        _ => compliance.max_deflection,
+    }
 }
 
 /// How far the unexpanded object at `pose` reaches past the inner faces of `bin`'s walls.
@@ -90,7 +107,7 @@ pub fn tight_push_place(
     // gives only so far: when the pre-push pose would need more, ε shrinks (the local-minimum
     // rule of Algorithm 2) until it fits or nothing is left to shrink.
     let objects_only = without_walls(cloud, bin, params.wall_band);
-    let allowed = bin.wall_compliance.max_deflection;
+    let allowed = allowed_deflection(bin, params.max_wall_force);
     let mut low_params = params.push;
     let (low, wall_deflection) = loop {
         let low = adaptive_push(&objects_only, target, model, &low_params)?;
@@ -178,6 +195,7 @@ mod tests {
             push: AdaptivePushParams::paper(0.03, 0.0125),
             container_height: 0.035,
             wall_band: 0.006,
+            max_wall_force: None,
         }
     }
 
@@ -253,6 +271,36 @@ mod tests {
                 < 1e-12
         );
         assert!((plan.press.translation.vector.z - high_end.z).abs() < 1e-12);
+    }
+
+    /// The same cell with the walls giving 20 mm but the held object allowed to press them
+    /// with 15 N only (7.5 mm at 2000 N/m; the two leaning neighbours leave 7 mm less room):
+    /// ε shrinks until the pre-push pose reaches no farther into the walls than that.
+    #[test]
+    fn the_walls_are_pressed_no_harder_than_the_force_allowed() {
+        let model = soap();
+        let (scene, target) = tight_scene();
+        let cloud = scene.cloud(&model);
+        let bin = tight_bin(0.02);
+        assert!((allowed_deflection(&bin, None) - 0.02).abs() < 1e-12);
+        assert!((allowed_deflection(&bin, Some(10.0)) - 0.005).abs() < 1e-12);
+        assert!((allowed_deflection(&bin, Some(100.0)) - 0.02).abs() < 1e-12);
+        let free = tight_push_place(&cloud, &target, &model, &bin, &params()).expect("plan");
+        let limited = TightPushPlaceParams {
+            max_wall_force: Some(15.0),
+            ..params()
+        };
+        let plan = tight_push_place(&cloud, &target, &model, &bin, &limited).expect("plan");
+        assert!(free.wall_deflection > 0.0075, "{}", free.wall_deflection);
+        assert!(
+            plan.wall_deflection <= 0.0075 + 1e-12,
+            "{}",
+            plan.wall_deflection
+        );
+        assert!(plan.low.epsilon < free.low.epsilon);
+        // It still ends at the target raised by h.
+        let end = plan.low.pre_push.translation.vector + plan.low.push;
+        assert!((end - raise(&target, limited.push.h).translation.vector).norm() < 1e-12);
     }
 
     #[test]

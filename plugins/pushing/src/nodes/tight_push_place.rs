@@ -45,6 +45,7 @@ pub struct TightPushPlace {
     h_fraction: Input<f64>,
     container_height: Input<f64>,
     wall_band: Input<f64>,
+    wall_force_fraction: Input<f64>,
     approach_height: Input<f64>,
     collision_force: Input<f64>,
     reason: Output<String>,
@@ -71,6 +72,9 @@ impl NodeSpec for TightPushPlace {
             Port::input::<f64>("wall_band")
                 .default_value("0.006")
                 .description("cloud points this close to a wall belong to it, m"),
+            Port::input::<f64>("wall_force_fraction")
+                .default_value("0.5")
+                .description("the largest force the held object may press a wall with, as a fraction of the cup's holding force (pressed harder it turns under the cup)"),
         ]);
         ports
     }
@@ -87,6 +91,7 @@ impl NodeSpec for TightPushPlace {
             h_fraction: ports.input("h_fraction")?,
             container_height: ports.input("container_height")?,
             wall_band: ports.input("wall_band")?,
+            wall_force_fraction: ports.input("wall_force_fraction")?,
             approach_height: ports.input("approach_height")?,
             collision_force: ports.input("collision_force")?,
             reason: ports.output("reason")?,
@@ -134,6 +139,9 @@ impl StatefulAction for TightPushPlace {
             },
             container_height: optional(ctx, &self.container_height)?.unwrap_or(height + 0.005),
             wall_band: self.wall_band.get(ctx)?,
+            max_wall_force: Some(
+                self.wall_force_fraction.get(ctx)? * workcell.scene.suction.max_force,
+            ),
         };
         count(workcell, |c| c.pushes += 1);
         let plan = match tight_push_place(&cloud, &target, &model, &bin, &params) {
