@@ -203,7 +203,8 @@ fn the_heterogeneous_demo_packs_both_kinds_into_their_bins() {
 /// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
 /// 18 x 27 cm bin for nine 60 x 90 mm bars. The cells along the walls have no room for the
 /// adaptive push's margin, so Placement goes on to tight push-place (Algorithm 3) there, and
-/// the trace shows it. Seed 1 packs today (seeds 0-9: 3, 9, 7, 7, 0, 7, 3, 7, 8, 8 of 9).
+/// the trace shows it. Seed 1 packs today (seeds 0-9: 0, 9, 7, 8, 9, 7, 1, 9, 8, 1 of 9; 1, 4
+/// and 7 pack).
 #[test]
 fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {
     let r = packed_demo("no_clearance", 1);
@@ -230,7 +231,7 @@ fn the_narrow_face_demo_packs_its_four_bars_standing() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): on seed 0 narrow face places 3 of 4 (tipping a bar onto its narrow face tilts the tool 83°, a motion the arm cannot execute in the source bin) and no clearance 3 of 9 within ε; heterogeneous and toothpaste pack seed 0 (each demo has its own test on a seed that packs: multi-layer 0, toothpaste 0, heterogeneous 0, no clearance 1, narrow face 1); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): on seed 0 narrow face places 3 of 4 (tipping a bar onto its narrow face tilts the tool 83°, a motion the arm cannot execute in the source bin) and no clearance 0 of 9 within ε (8 transferred, the packed block sheared); heterogeneous and toothpaste pack seed 0 (each demo has its own test on a seed that packs: multi-layer 0, toothpaste 0, heterogeneous 0, no clearance 1, narrow face 1); run with `cargo test --test e2e_trees -- --ignored`"]
 fn every_other_demo_succeeds() {
     for (tree, scene) in [
         (
