@@ -90,9 +90,9 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     }
 }
 
-/// The goal: V1 packs every pile, not some. Seeds 2, 3, 5, 8 and 9 stop at 7-8 objects today.
+/// The goal: V1 packs every pile, not some. Seeds 2, 3, 5 and 9 stop at 8 objects today.
 #[test]
-#[ignore = "known failing (issue 7 open): V1 packs 5 of seeds 0-9 with sensed perception; run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 packs 6 of seeds 0-9 with sensed perception (2, 3, 5, 9 stop at 8 of 9); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
     let failed: Vec<String> = (0..10)
         .map(|seed| (seed, run(&options("trees/v1_full.yaml", None, seed))))
@@ -203,11 +203,11 @@ fn the_heterogeneous_demo_packs_both_kinds_into_their_bins() {
 /// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
 /// 18 x 27 cm bin for nine 60 x 90 mm bars. The cells along the walls have no room for the
 /// adaptive push's margin, so Placement goes on to tight push-place (Algorithm 3) there, and
-/// the trace shows it. Seed 1 packs today (seeds 0-9: 0, 9, 7, 8, 9, 7, 1, 9, 8, 1 of 9; 1, 4
-/// and 7 pack).
+/// the trace shows it. The default seed 0 packs (seeds 0-9: 9, 9, 8, 8, 9, 1, 1, 9, 9, 1 of 9;
+/// 0, 1, 4, 7 and 8 pack).
 #[test]
 fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {
-    let r = packed_demo("no_clearance", 1);
+    let r = packed_demo("no_clearance", 0);
     assert_eq!(r.metrics.targets, 9, "{r}");
     let tight = successes_after_start(&r, "/TightPushPlace[");
     assert!(tight >= 3, "tight push-place placed {tight} objects");
@@ -231,7 +231,7 @@ fn the_narrow_face_demo_packs_its_four_bars_standing() {
 }
 
 #[test]
-#[ignore = "known failing (issue 7 open): on seed 0 narrow face places 3 of 4 (tipping a bar onto its narrow face tilts the tool 83°, a motion the arm cannot execute in the source bin) and no clearance 0 of 9 within ε (8 transferred, the packed block sheared); heterogeneous and toothpaste pack seed 0 (each demo has its own test on a seed that packs: multi-layer 0, toothpaste 0, heterogeneous 0, no clearance 1, narrow face 1); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): on seed 0 narrow face places 3 of 4 (tipping a bar onto its narrow face tilts the tool 83°, a motion the arm cannot execute in the source bin); heterogeneous, no clearance and toothpaste pack seed 0 (each demo has its own test on a seed that packs: multi-layer 0, toothpaste 0, heterogeneous 0, no clearance 0, narrow face 1); run with `cargo test --test e2e_trees -- --ignored`"]
 fn every_other_demo_succeeds() {
     for (tree, scene) in [
         (

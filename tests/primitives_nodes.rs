@@ -526,3 +526,60 @@ fn tight_push_place_fills_the_last_cell_of_a_bin_without_clearance() {
     assert!(adi <= 0.005, "ADI {adi}");
     assert_eq!(transfers, 1);
 }
+
+/// A bar standing on its narrow side along a wall of the default scene's source bin, its side
+/// 4 mm from the wall: square to its top face the cup's 20 mm tube lands on the wall's top edge
+/// 4 cm above the face and the pick fails (`not_attached`), as it did in V1's piles; `Pick`
+/// tilts the cup away from the wall within the seal's tolerance and moves it the 1.5 mm the
+/// face leaves, and the bar comes up on the cup.
+#[test]
+fn a_bar_against_a_wall_is_picked_with_the_cup_tilted_away_from_it() {
+    let pick_with = |max_tilt_deg: f64| {
+        let scene = Scene::default_embedded();
+        let source = scene.bin("source").cloned().expect("source bin");
+        let model = soap_bar();
+        let bench = Bench::new(scene, 0);
+        // Long side along the bin's y, the 60 mm side up, the 30 mm across the wall's normal.
+        let standing =
+            UnitQuaternion::from_basis_unchecked(&[Vector3::y(), Vector3::z(), Vector3::x()]);
+        let half_width = model.size.z / 2.0;
+        let in_bin = Pose::from_parts(
+            Translation3::new(
+                source.inner_size.x / 2.0 - 0.004 - half_width,
+                -0.045,
+                model.size.y / 2.0 + 0.001,
+            ),
+            standing,
+        );
+        let bar = bench.add(&model, &(source.base_from_bin * in_bin));
+        bench.settle(0.5);
+        let pose = bench.pose(bar);
+        let pick = PickPoint {
+            position: pose * Point3::new(0.0, model.size.y / 2.0, 0.0),
+            normal: Vector3::z(),
+            // What sensing measures on this face: 1.5 mm of room around the 12 mm lip.
+            flat_radius: 0.0135,
+            score: 1.0,
+        };
+        let registry = tightpack::builtin_registry();
+        let yaml = format!(
+            "main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - Pick: {{ pick_point: \"{{pick}}\", max_tilt_deg: \"{max_tilt_deg}\", reason: \"{{why}}\" }}\n"
+        );
+        let mut tree = TreeLoader::new(&registry)
+            .load_str(&yaml, "inline.yaml")
+            .expect("the tree loads");
+        tree.resources_mut().insert(bench.workcell.clone());
+        tree.blackboard_mut()
+            .set(ScopeId::ROOT, "pick", pick)
+            .expect("pick");
+        let outcome = bench.run_tree(&mut tree, 60 * 120);
+        let why = tree.blackboard().get::<String>(ScopeId::ROOT, "why").ok();
+        (outcome, why, cup_holds(&bench))
+    };
+    assert_eq!(
+        pick_with(0.0),
+        (Status::Failure, Some("not_attached".to_string()), false)
+    );
+    let (outcome, why, held) = pick_with(10.0);
+    assert_eq!((outcome, held), (Status::Success, true), "{why:?}");
+}

@@ -2,7 +2,9 @@
 //! the paper's V5 baseline (a pose-unaware pick at a locally graspable point, a drop above the
 //! target centre with no orientation adjustment).
 //!
-//! - [`PickMotion`]: approach, guarded descent along the face normal, lift.
+//! - [`PickMotion`]: approach, guarded descent along the face normal, lift; the cup square to
+//!   the face or, where the arm cannot take it there, tilted within the seal's tolerance
+//!   ([`approach_axes`], [`ToolTube`]).
 //! - [`release_tool_pose`]: the tool pose that puts the held object (with its offset under the
 //!   cup) at a target.
 //! - [`pick_steps`], [`planned_pick_steps`], [`transfer_steps`], [`release_steps`],
@@ -16,6 +18,7 @@
 //! failed picks and transfers; a failure leaves its kind on the `reason` port.
 #![deny(missing_docs)]
 
+mod approach_axis;
 mod drop_above;
 mod graspable_point;
 pub mod nodes;
@@ -25,10 +28,11 @@ mod place_steps;
 mod release_pose;
 mod transit_planner;
 
+pub use approach_axis::{ToolTube, approach_axes, workable_pick_motion};
 pub use drop_above::drop_above_pose;
 pub use graspable_point::{GraspableParams, locally_graspable_point};
 pub use pick_motion::{PickMotion, PickParams, tool_rotation_facing};
-pub use pick_steps::{StepSpeeds, pick_steps, planned_pick_steps};
+pub use pick_steps::{StepSpeeds, over_pick_pose, pick_steps, planned_pick_steps};
 pub use place_steps::{drop_steps, release_steps, retreat_step, transfer_steps};
 pub use release_pose::release_tool_pose;
 pub use transit_planner::TransitPlanner;

@@ -57,10 +57,22 @@ pub fn tool_rotation_facing(normal: &Vector3<f64>, yaw: f64) -> UnitQuaternion<f
 }
 
 impl PickMotion {
-    /// The waypoints for `pick` with the tool's x axis near `yaw`.
+    /// The waypoints for `pick` with the tool's x axis near `yaw`, the cup square to the face.
     pub fn new(pick: &PickPoint, yaw: f64, params: &PickParams) -> PickMotion {
+        PickMotion::along_axis(pick, &pick.normal, yaw, params)
+    }
+
+    /// The waypoints for `pick` with the cup's axis along `axis` (out of the face; within the
+    /// seal's angle tolerance of the normal, see [`approach_axes`](crate::approach_axes)):
+    /// the approach, descent and lift still run along the normal.
+    pub fn along_axis(
+        pick: &PickPoint,
+        axis: &Vector3<f64>,
+        yaw: f64,
+        params: &PickParams,
+    ) -> PickMotion {
         let n = pick.normal.try_normalize(1e-12).unwrap_or(Vector3::z());
-        let rotation = tool_rotation_facing(&n, yaw);
+        let rotation = tool_rotation_facing(axis, yaw);
         let at = |offset: f64| {
             Pose::from_parts(
                 Translation3::from(pick.position.coords + n * offset),

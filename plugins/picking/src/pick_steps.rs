@@ -10,6 +10,7 @@
 //!
 //! [`MotionSequence`]: tightpack_workcell::motion_sequence::MotionSequence
 
+use tightpack_workcell::Pose;
 use tightpack_workcell::motion_sequence::{ContactRule, MotionStep};
 use tightpack_workcell::nalgebra::Translation3;
 
@@ -66,8 +67,7 @@ pub fn planned_pick_steps(
     speeds: &StepSpeeds,
 ) -> Vec<MotionStep> {
     let planner = planner.clone();
-    let mut above = motion.approach;
-    above.translation.vector.z = clear_height.max(above.translation.vector.z);
+    let above = over_pick_pose(motion, clear_height);
     let mut steps = vec![
         MotionStep::move_from_tool("clear", speeds.transit, move |tool| {
             let mut up = *tool;
@@ -81,6 +81,14 @@ pub fn planned_pick_steps(
     ];
     steps.extend(contact_steps(motion, speeds));
     steps
+}
+
+/// Where the joint-space move of [`planned_pick_steps`] ends: the approach pose raised to
+/// `clear_height` (base z of the tool) when it is lower.
+pub fn over_pick_pose(motion: &PickMotion, clear_height: f64) -> Pose {
+    let mut above = motion.approach;
+    above.translation.vector.z = clear_height.max(above.translation.vector.z);
+    above
 }
 
 /// How far the cup is pressed on after the descent met the face, metres (along the tool's z).

@@ -48,18 +48,39 @@ impl TransitPlanner {
         self.robot.cartesian_path(start, goal, &options).is_ok()
     }
 
-    /// The joint path (after `start`) that brings the tool to `goal`: IK near `start`, then a
-    /// collision-free transit, replayed when the same request was planned before.
-    pub fn joint_path(&self, start: &[f64], goal: &Pose) -> Result<Vec<Vec<f64>>, String> {
+    /// The arm's model.
+    pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// The boxes the planner keeps the arm clear of: every bin's floor and walls.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Whether some joint configuration puts the tool at `goal` (the IK [`joint_path`] solves
+    /// first, near `start`).
+    ///
+    /// [`joint_path`]: TransitPlanner::joint_path
+    pub fn reaches(&self, start: &[f64], goal: &Pose) -> bool {
+        self.goal_joints(start, goal).is_ok()
+    }
+
+    fn goal_joints(&self, start: &[f64], goal: &Pose) -> Result<Vec<f64>, String> {
         let ik = IkOptions {
             preferred_posture: Some(start.to_vec()),
             ..IkOptions::default()
         };
-        let goal_joints = self
-            .robot
+        self.robot
             .solve_ik(&IkTarget::Pose(*goal), start, &ik)
-            .map_err(|e| format!("transit goal: {e}"))?
-            .joints;
+            .map(|s| s.joints)
+            .map_err(|e| format!("transit goal: {e}"))
+    }
+
+    /// The joint path (after `start`) that brings the tool to `goal`: IK near `start`, then a
+    /// collision-free transit, replayed when the same request was planned before.
+    pub fn joint_path(&self, start: &[f64], goal: &Pose) -> Result<Vec<Vec<f64>>, String> {
+        let goal_joints = self.goal_joints(start, goal)?;
         self.joint_path_to(start, &goal_joints)
     }
 

@@ -10,10 +10,17 @@ use tightpack_workcell::motion_sequence::MotionSequence;
 use tightpack_workcell::{ObjectEstimate, PickPoint, Pose};
 
 use super::workcell_access::{
-    count, model, object_type, object_yaw, optional, pick_point_type, pose_type, robot_model,
-    tool_pose, workcell, yaw_of,
+    arm_joints, count, model, object_type, object_yaw, optional, pick_point_type, pose_type,
+    robot_model, tool_pose, workcell, yaw_of,
 };
-use crate::{PickMotion, PickParams, StepSpeeds, TransitPlanner, planned_pick_steps};
+use crate::{
+    PickParams, StepSpeeds, ToolTube, TransitPlanner, over_pick_pose, planned_pick_steps,
+    workable_pick_motion,
+};
+
+/// The largest cup tilt from a face's normal, as a fraction of the seal's angle tolerance: the
+/// lip lands on one edge first and must still seal when pressed on.
+const TILT_OF_TOLERANCE: f64 = 2.0 / 3.0;
 
 /// Picks an object at a pick point with the suction cup.
 ///
@@ -21,6 +28,11 @@ use crate::{PickMotion, PickParams, StepSpeeds, TransitPlanner, planned_pick_ste
 /// sits over the pile after a failed pick), then reaches the approach pose by a joint-space
 /// move (IK near the current joints, the transit planner around the bins), and only the
 /// descent along the normal and the lift are straight Cartesian lines.
+///
+/// The cup goes square to the face unless its tube would land on a bin wall there, or the arm
+/// cannot reach the pose above the pick: then it is tilted from the normal by up to
+/// `max_tilt_deg` (and two thirds of the cup's angle tolerance), the first tilt that clears
+/// the walls and is reachable ([`approach_axes`](crate::approach_axes)).
 ///
 /// - **Success**: the cup holds the object, lifted; `object_from_tool` is its offset under the
 ///   cup (when `object` was given).
@@ -42,6 +54,7 @@ pub struct Pick {
     overtravel: Input<f64>,
     lift_height: Input<f64>,
     contact_force: Input<f64>,
+    max_tilt_deg: Input<f64>,
     object_from_tool: Output<Pose>,
     reason: Output<String>,
     detail: Output<String>,
@@ -72,6 +85,11 @@ impl NodeSpec for Pick {
             Port::input::<f64>("contact_force")
                 .default_value("4.0")
                 .description("force that ends the descent, N"),
+            Port::input::<f64>("max_tilt_deg")
+                .default_value("10")
+                .description(
+                    "largest tilt of the cup from the face normal where square fails, deg",
+                ),
             Port::new("object_from_tool", PortDirection::Out, pose_type())
                 .optional()
                 .description("the held object's offset under the cup"),
@@ -87,6 +105,7 @@ impl NodeSpec for Pick {
             overtravel: ports.input("overtravel")?,
             lift_height: ports.input("lift_height")?,
             contact_force: ports.input("contact_force")?,
+            max_tilt_deg: ports.input("max_tilt_deg")?,
             object_from_tool: ports.output("object_from_tool")?,
             reason: ports.output("reason")?,
             detail: ports.output("detail")?,
@@ -118,7 +137,6 @@ impl StatefulAction for Pick {
             contact_force: self.contact_force.get(ctx)?,
             ..StepSpeeds::default()
         };
-        let motion = PickMotion::new(&pick, yaw, &params);
         if self.planner.is_none() {
             // Read once: the robot model of the scene's URDF.
             let robot = robot_model(workcell)?;
@@ -134,6 +152,19 @@ impl StatefulAction for Pick {
             .map(|b| b.base_from_bin.translation.vector.z + b.inner_size.z)
             .fold(f64::NEG_INFINITY, f64::max);
         let clear_height = rim + params.approach_distance;
+        let max_tilt = self
+            .max_tilt_deg
+            .get(ctx)?
+            .to_radians()
+            .min(TILT_OF_TOLERANCE * workcell.scene.suction.angle_tolerance)
+            .max(0.0);
+        let tube = ToolTube::of_robot(planner.robot());
+        let joints = arm_joints(workcell)?;
+        let max_shift = (pick.flat_radius - workcell.scene.suction.cup_radius).max(0.0);
+        let motion = workable_pick_motion(&pick, yaw, &params, (max_tilt, max_shift), |m| {
+            tube.is_none_or(|t| t.is_clear_of(&m.contact, planner.obstacles()))
+                && planner.reaches(&joints, &over_pick_pose(m, clear_height))
+        });
         count(workcell, |c| c.picks += 1);
         let steps = planned_pick_steps(planner, &motion, clear_height, &speeds);
         self.run = Some((MotionSequence::new(steps), object));

@@ -1,0 +1,274 @@
+//! The cup's axis for a pick: along the face normal where the arm can take it there, else
+//! tilted from the normal by no more than the seal allows.
+//!
+//! The paper allows "only top-down grasps within a given alignment threshold" (PAPER.md,
+//! Experiments): the bellows seals on a face up to the cup's `angle_tolerance` off its axis.
+//! Two kinds of pick fail with the cup square to the face although that slack would save
+//! them: a bar standing against a bin wall, whose 20 mm tube lands on the wall's top edge
+//! before the cup reaches the face; and a bar leaning 30-40° near the robot, whose pose above
+//! the pick along the normal is out of the arm's reach. [`approach_axes`] lists the axes to
+//! try, the normal first, and [`ToolTube::is_clear_of`] tells whether the tube meets a wall.
+
+use tightpack_workcell::nalgebra::{Point3, Rotation3, Unit, Vector3};
+use tightpack_workcell::robot::{CollisionGeometry, Obstacle, RobotModel, TOOL_BODY_LINK};
+use tightpack_workcell::{PickPoint, Pose};
+
+use crate::{PickMotion, PickParams};
+
+/// Azimuths tried at each tilt (every 45°).
+const AZIMUTHS: usize = 8;
+/// Spacing of the points checked along the tube's axis, metres.
+const TUBE_SAMPLE_SPACING: f64 = 0.005;
+/// How far the tube must keep from a wall, metres: the physics engine's contacts begin 2 mm
+/// before the surfaces touch, and the cup gives a little sideways on its spring.
+pub const TUBE_MARGIN: f64 = 0.002;
+
+/// The cup axes (unit vectors out of the face, the tool's z is their negation) to try for a
+/// face with `normal`: the normal itself, then the normal tilted by half of `max_tilt` and by
+/// `max_tilt` towards every 45° azimuth, at each tilt the axes nearest the vertical first (a
+/// cup closer to top-down keeps the wrist over the bin).
+pub fn approach_axes(normal: &Vector3<f64>, max_tilt: f64) -> Vec<Vector3<f64>> {
+    let n = normal.try_normalize(1e-12).unwrap_or(Vector3::z());
+    let mut axes = vec![n];
+    if max_tilt <= 0.0 {
+        return axes;
+    }
+    // Two directions perpendicular to the normal, to tilt it along.
+    let helper = if n.z.abs() < 0.9 {
+        Vector3::z()
+    } else {
+        Vector3::x()
+    };
+    let u = n.cross(&helper).normalize();
+    let v = n.cross(&u);
+    for tilt in [max_tilt / 2.0, max_tilt] {
+        let mut ring: Vec<Vector3<f64>> = (0..AZIMUTHS)
+            .map(|k| {
+                let azimuth = std::f64::consts::TAU * k as f64 / AZIMUTHS as f64;
+                let towards = Unit::new_normalize(u * azimuth.cos() + v * azimuth.sin());
+                let about = Unit::new_normalize(n.cross(&towards));
+                Rotation3::from_axis_angle(&about, tilt) * n
+            })
+            .collect();
+        ring.sort_by(|a, b| b.z.total_cmp(&a.z));
+        axes.extend(ring);
+    }
+    axes
+}
+
+/// The pick along the first of [`approach_axes`] (`max_tilt` from the normal) whose motion
+/// is `workable`, each tilted axis tried first at the pick point, then with the point moved by
+/// `max_shift` (the room the flat patch leaves around the lip) the way the axis leans, which
+/// takes the tube's lower end, where a tilt moves it least, that much further from a wall. The
+/// cup square to the face when none is workable (its failure then says why).
+pub fn workable_pick_motion(
+    pick: &PickPoint,
+    yaw: f64,
+    params: &PickParams,
+    (max_tilt, max_shift): (f64, f64),
+    workable: impl Fn(&PickMotion) -> bool,
+) -> PickMotion {
+    let n = pick.normal.try_normalize(1e-12).unwrap_or(Vector3::z());
+    let axes = approach_axes(&n, max_tilt);
+    let shifted = |axis: &Vector3<f64>| {
+        let lean = (axis - n * n.dot(axis)).try_normalize(1e-9)?;
+        Some(PickPoint {
+            position: pick.position + lean * max_shift,
+            flat_radius: pick.flat_radius - max_shift,
+            ..*pick
+        })
+    };
+    let unshifted = axes.iter().map(|a| (*a, *pick));
+    let moved = axes
+        .iter()
+        .skip(1)
+        .filter(|_| max_shift > 0.0)
+        .filter_map(|a| Some((*a, shifted(a)?)));
+    unshifted
+        .chain(moved)
+        .map(|(axis, point)| PickMotion::along_axis(&point, &axis, yaw, params))
+        .find(|m| workable(m))
+        .unwrap_or_else(|| PickMotion::new(pick, yaw, params))
+}
+
+/// The tube behind the cup, as the robot model's collision cylinder of the tool body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToolTube {
+    /// The tube's radius, metres.
+    pub radius: f64,
+    /// Its axis, in the tool frame (z out of the cup, origin at the lip): from the end nearest
+    /// the lip to the far end.
+    pub axis: [Point3<f64>; 2],
+}
+
+impl ToolTube {
+    /// The longest cylinder of the tool body link ([`TOOL_BODY_LINK`]) of `robot`, in the tool
+    /// frame; `None` when the model has no such link or cylinder.
+    pub fn of_robot(robot: &RobotModel) -> Option<ToolTube> {
+        let link = robot.link_index(TOOL_BODY_LINK).ok()?;
+        let home = vec![0.0; robot.dof()];
+        let poses = robot.link_poses(&home).ok()?;
+        let base_from_tool = poses.last()?;
+        let tool_from_link = base_from_tool.inverse() * poses.get(link)?;
+        robot
+            .collision_shapes()
+            .iter()
+            .filter(|s| s.link == link)
+            .filter_map(|s| match s.geometry {
+                CollisionGeometry::Cylinder {
+                    radius,
+                    half_length,
+                } => {
+                    let shape = tool_from_link * s.link_from_shape;
+                    let ends =
+                        [-half_length, half_length].map(|z| shape * Point3::new(0.0, 0.0, z));
+                    Some((half_length, radius, ends))
+                }
+                _ => None,
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, radius, mut axis)| {
+                // Nearest the lip first: the lip is the origin, the tube behind it (z < 0).
+                if axis[0].z < axis[1].z {
+                    axis.swap(0, 1);
+                }
+                ToolTube { radius, axis }
+            })
+    }
+
+    /// `true` when the tube, with the tool at `base_from_tool`, keeps its radius and
+    /// [`TUBE_MARGIN`] from every box of `obstacles` (checked every 5 mm along its axis).
+    pub fn is_clear_of(&self, base_from_tool: &Pose, obstacles: &[Obstacle]) -> bool {
+        let [near, far] = self.axis.map(|p| base_from_tool * p);
+        let length = (far - near).norm();
+        let samples = (length / TUBE_SAMPLE_SPACING).ceil().max(1.0) as usize;
+        (0..=samples).all(|k| {
+            let point = near + (far - near) * (k as f64 / samples as f64);
+            obstacles
+                .iter()
+                .all(|o| o.distance_to_point(&point) > self.radius + TUBE_MARGIN)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tool_rotation_facing;
+    use tightpack_workcell::nalgebra::{Isometry3, Translation3};
+
+    #[test]
+    fn the_normal_comes_first_then_tilts_nearest_the_vertical() {
+        let n = Vector3::new(0.0, 0.5, 1.0).normalize();
+        let tilt = 10f64.to_radians();
+        let axes = approach_axes(&n, tilt);
+        assert_eq!(axes.len(), 1 + 2 * AZIMUTHS);
+        assert!((axes[0] - n).norm() < 1e-12);
+        for (k, a) in axes.iter().enumerate().skip(1) {
+            let expected = if k <= AZIMUTHS { tilt / 2.0 } else { tilt };
+            assert!((a.dot(&n).acos() - expected).abs() < 1e-9, "axis {k}: {a}");
+            assert!((a.norm() - 1.0).abs() < 1e-12);
+        }
+        // The first tilted axis leans back towards the vertical by the half tilt.
+        let from_vertical = |a: &Vector3<f64>| a.z.acos();
+        assert!((from_vertical(&axes[1]) - (from_vertical(&n) - tilt / 2.0)).abs() < 1e-9);
+        assert!(approach_axes(&n, 0.0).len() == 1);
+    }
+
+    fn iiwa() -> RobotModel {
+        RobotModel::iiwa14().expect("the compiled-in URDF")
+    }
+
+    #[test]
+    fn the_tube_is_the_tool_bodys_cylinder_behind_the_lip() {
+        let tube = ToolTube::of_robot(&iiwa()).expect("the iiwa's tool has a tube");
+        assert!((tube.radius - 0.02).abs() < 1e-12);
+        // 15 mm to 135 mm behind the lip (the URDF: a 120 mm tube ending 15 mm above the lip).
+        assert!((tube.axis[0] - Point3::new(0.0, 0.0, -0.015)).norm() < 1e-9);
+        assert!((tube.axis[1] - Point3::new(0.0, 0.0, -0.135)).norm() < 1e-9);
+    }
+
+    /// A bar standing against a wall: the cup on its top face 19 mm from the wall's inner face,
+    /// as in the default scene's misses (`the cup does not touch face …: gap 0.041 m`, the tube
+    /// on the wall's top edge). Square to the face the tube meets the wall; tilted 10° away
+    /// its lower end, 15 mm above the lip, moves only 2.6 mm and stays inside the margin; moved
+    /// 1.5 mm further away as well, it clears.
+    #[test]
+    fn a_tube_beside_a_wall_clears_it_only_tilted_and_moved_away() {
+        let tube = ToolTube::of_robot(&iiwa()).expect("a tube");
+        // A wall whose inner face is the plane x = 0.12, its top at z = 0.125.
+        let wall = Obstacle::new(
+            Isometry3::translation(0.1225, 0.0, 0.065),
+            Vector3::new(0.0025, 0.2, 0.06),
+        );
+        let tool_at = |x: f64, axis: &Vector3<f64>| {
+            Pose::from_parts(
+                Translation3::new(x, 0.0, 0.065),
+                tool_rotation_facing(axis, 0.0),
+            )
+        };
+        assert!(!tube.is_clear_of(&tool_at(0.101, &Vector3::z()), &[wall]));
+        let away = approach_axes(&Vector3::z(), 10f64.to_radians())
+            .into_iter()
+            .filter(|a| a.x < -0.1)
+            .min_by(|a, b| a.z.total_cmp(&b.z))
+            .expect("an axis tilted 10° away from the wall");
+        assert!(!tube.is_clear_of(&tool_at(0.101, &away), &[wall]));
+        assert!(
+            tube.is_clear_of(&tool_at(0.0995, &away), &[wall]),
+            "axis {away}"
+        );
+    }
+
+    fn pick_on_top(flat_radius: f64) -> PickPoint {
+        PickPoint {
+            position: Point3::new(0.5, 0.0, 0.065),
+            normal: Vector3::z(),
+            flat_radius,
+            score: 1.0,
+        }
+    }
+
+    #[test]
+    fn a_workable_square_pick_is_kept_as_it_is() {
+        let pick = pick_on_top(0.015);
+        let params = PickParams::default();
+        let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| true);
+        assert_eq!(m, PickMotion::new(&pick, 0.2, &params));
+    }
+
+    #[test]
+    fn where_nothing_is_workable_the_square_pick_is_returned() {
+        let pick = pick_on_top(0.015);
+        let params = PickParams::default();
+        let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| false);
+        assert_eq!(m, PickMotion::new(&pick, 0.2, &params));
+    }
+
+    /// Only a cup leaning towards -x and moved that way clears this "wall": every unshifted
+    /// axis is tried before the first shifted one, and the shift stays on the face, along the
+    /// lean.
+    #[test]
+    fn a_shifted_point_is_tried_only_after_every_tilt_and_moves_along_the_lean() {
+        let pick = pick_on_top(0.015);
+        let params = PickParams::default();
+        let tilt = 10f64.to_radians();
+        let tried = std::cell::Cell::new(0);
+        let m = workable_pick_motion(&pick, 0.0, &params, (tilt, 0.003), |m| {
+            tried.set(tried.get() + 1);
+            let axis = -(m.contact.rotation * Vector3::z());
+            let lip = m.contact.translation.vector;
+            axis.x < -0.15 && lip.x < pick.position.x - 0.002
+        });
+        assert!(
+            tried.get() > 1 + 2 * AZIMUTHS,
+            "the square and both rings of tilts come first: {} tried",
+            tried.get()
+        );
+        let axis = -(m.contact.rotation * Vector3::z());
+        assert!((axis.dot(&Vector3::z()).acos() - tilt).abs() < 1e-9);
+        let moved = m.contact.translation.vector - pick.position.coords;
+        assert!((moved.norm() - 0.003).abs() < 1e-9, "moved {moved}");
+        assert!(moved.z.abs() < 1e-12 && moved.x < 0.0);
+    }
+}
