@@ -229,20 +229,17 @@ mod tests {
         }
     }
 
+    /// A square pick that works is kept as it is, and where nothing works the square pick is
+    /// returned (its failure then says why).
     #[test]
-    fn a_workable_square_pick_is_kept_as_it_is() {
+    fn the_square_pick_is_kept_when_it_works_or_nothing_does() {
         let pick = pick_on_top(0.015);
         let params = PickParams::default();
-        let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| true);
-        assert_eq!(m, PickMotion::new(&pick, 0.2, &params));
-    }
-
-    #[test]
-    fn where_nothing_is_workable_the_square_pick_is_returned() {
-        let pick = pick_on_top(0.015);
-        let params = PickParams::default();
-        let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| false);
-        assert_eq!(m, PickMotion::new(&pick, 0.2, &params));
+        let square = PickMotion::new(&pick, 0.2, &params);
+        for workable in [true, false] {
+            let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| workable);
+            assert_eq!(m, square, "every motion workable: {workable}");
+        }
     }
 
     /// Only a cup leaning towards -x and moved that way clears this "wall": every unshifted
