@@ -90,9 +90,9 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     }
 }
 
-/// The goal: V1 packs every pile, not some. Seeds 2, 3, 5 and 9 stop at 8 objects today.
+/// The goal: V1 packs every pile, not some. Seeds 2, 3 and 9 stop at 8 objects today.
 #[test]
-#[ignore = "known failing (issue 7 open): V1 packs 6 of seeds 0-9 with sensed perception (2, 3, 5, 9 stop at 8 of 9); run with `cargo test --test e2e_trees -- --ignored`"]
+#[ignore = "known failing (issue 7 open): V1 packs 7 of seeds 0-9 with sensed perception (2, 3, 9 stop at 8 of 9); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
     let failed: Vec<String> = (0..10)
         .map(|seed| (seed, run(&options("trees/v1_full.yaml", None, seed))))
@@ -203,7 +203,7 @@ fn the_heterogeneous_demo_packs_both_kinds_into_their_bins() {
 /// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
 /// 18 x 27 cm bin for nine 60 x 90 mm bars. The cells along the walls have no room for the
 /// adaptive push's margin, so Placement goes on to tight push-place (Algorithm 3) there, and
-/// the trace shows it. The default seed 0 packs (seeds 0-9: 9, 9, 8, 8, 9, 1, 1, 9, 9, 1 of 9;
+/// the trace shows it. The default seed 0 packs (seeds 0-9: 9, 9, 8, 8, 9, 0, 1, 9, 9, 1 of 9;
 /// 0, 1, 4, 7 and 8 pack).
 #[test]
 fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {

@@ -11,7 +11,7 @@
 
 use tightpack_workcell::nalgebra::{Point3, Rotation3, Unit, Vector3};
 use tightpack_workcell::robot::{CollisionGeometry, Obstacle, RobotModel, TOOL_BODY_LINK};
-use tightpack_workcell::{PickPoint, Pose};
+use tightpack_workcell::{CuboidModel, FaceAxis, PickPoint, Pose};
 
 use crate::{PickMotion, PickParams};
 
@@ -57,38 +57,74 @@ pub fn approach_axes(normal: &Vector3<f64>, max_tilt: f64) -> Vec<Vector3<f64>> 
 }
 
 /// The pick along the first of [`approach_axes`] (`max_tilt` from the normal) whose motion
-/// is `workable`, each tilted axis tried first at the pick point, then with the point moved by
-/// `max_shift` (the room the flat patch leaves around the lip) the way the axis leans, which
-/// takes the tube's lower end, where a tilt moves it least, that much further from a wall. The
-/// cup square to the face when none is workable (its failure then says why).
+/// is `workable`, each tilted axis tried first at the pick point, then with the point moved
+/// the way the axis leans as far as `room_along` that direction allows (the lip must stay on
+/// the face), which takes the tube's lower end, where a tilt moves it least, that much further
+/// from a wall. The cup square to the face when none is workable (its failure then says why).
 pub fn workable_pick_motion(
     pick: &PickPoint,
     yaw: f64,
     params: &PickParams,
-    (max_tilt, max_shift): (f64, f64),
+    max_tilt: f64,
+    room_along: impl Fn(&Vector3<f64>) -> f64,
     workable: impl Fn(&PickMotion) -> bool,
 ) -> PickMotion {
     let n = pick.normal.try_normalize(1e-12).unwrap_or(Vector3::z());
     let axes = approach_axes(&n, max_tilt);
     let shifted = |axis: &Vector3<f64>| {
         let lean = (axis - n * n.dot(axis)).try_normalize(1e-9)?;
-        Some(PickPoint {
-            position: pick.position + lean * max_shift,
-            flat_radius: pick.flat_radius - max_shift,
+        let shift = room_along(&lean);
+        (shift > 0.0).then(|| PickPoint {
+            position: pick.position + lean * shift,
+            flat_radius: (pick.flat_radius - shift).max(0.0),
             ..*pick
         })
     };
     let unshifted = axes.iter().map(|a| (*a, *pick));
-    let moved = axes
-        .iter()
-        .skip(1)
-        .filter(|_| max_shift > 0.0)
-        .filter_map(|a| Some((*a, shifted(a)?)));
+    let moved = axes.iter().skip(1).filter_map(|a| Some((*a, shifted(a)?)));
     unshifted
         .chain(moved)
         .map(|(axis, point)| PickMotion::along_axis(&point, &axis, yaw, params))
         .find(|m| workable(m))
         .unwrap_or_else(|| PickMotion::new(pick, yaw, params))
+}
+
+/// How far the cup's lip may move from `pick` along `direction` (a unit vector in the face's
+/// plane) and still lie wholly on the face of `model` (at `base_from_object`) whose normal is
+/// nearest the pick's, `cup_radius` from each of its edges; 0 when it cannot move that way.
+/// The estimate's room, where the flat patch seen around the point (`flat_radius`) is cut
+/// short by noisy depth along a face's edge.
+pub fn lip_room_along(
+    pick: &PickPoint,
+    model: &CuboidModel,
+    base_from_object: &Pose,
+    cup_radius: f64,
+    direction: &Vector3<f64>,
+) -> f64 {
+    let to_object = base_from_object.rotation.inverse();
+    let normal = to_object * pick.normal;
+    let Some(axis) = FaceAxis::from_index(normal.iamax()) else {
+        return 0.0;
+    };
+    let at = base_from_object.inverse_transform_point(&pick.position);
+    let along = to_object * direction;
+    let half = model.half_extents();
+    CuboidModel::in_plane_axes(axis)
+        .iter()
+        .map(|a| {
+            let (i, limit) = (a.index(), half[a.index()] - cup_radius);
+            if along[i].abs() < 1e-9 {
+                if at[i].abs() <= limit {
+                    f64::INFINITY
+                } else {
+                    0.0
+                }
+            } else {
+                // The travel until the lip centre reaches `limit` on the side it moves to.
+                ((limit * along[i].signum() - at[i]) / along[i]).max(0.0)
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The tube behind the cup, as the robot model's collision cylinder of the tool body.
@@ -237,7 +273,7 @@ mod tests {
         let params = PickParams::default();
         let square = PickMotion::new(&pick, 0.2, &params);
         for workable in [true, false] {
-            let m = workable_pick_motion(&pick, 0.2, &params, (0.17, 0.003), |_| workable);
+            let m = workable_pick_motion(&pick, 0.2, &params, 0.17, |_| 0.003, |_| workable);
             assert_eq!(m, square, "every motion workable: {workable}");
         }
     }
@@ -251,12 +287,19 @@ mod tests {
         let params = PickParams::default();
         let tilt = 10f64.to_radians();
         let tried = std::cell::Cell::new(0);
-        let m = workable_pick_motion(&pick, 0.0, &params, (tilt, 0.003), |m| {
-            tried.set(tried.get() + 1);
-            let axis = -(m.contact.rotation * Vector3::z());
-            let lip = m.contact.translation.vector;
-            axis.x < -0.15 && lip.x < pick.position.x - 0.002
-        });
+        let m = workable_pick_motion(
+            &pick,
+            0.0,
+            &params,
+            tilt,
+            |_| 0.003,
+            |m| {
+                tried.set(tried.get() + 1);
+                let axis = -(m.contact.rotation * Vector3::z());
+                let lip = m.contact.translation.vector;
+                axis.x < -0.15 && lip.x < pick.position.x - 0.002
+            },
+        );
         assert!(
             tried.get() > 1 + 2 * AZIMUTHS,
             "the square and both rings of tilts come first: {} tried",
@@ -267,5 +310,43 @@ mod tests {
         let moved = m.contact.translation.vector - pick.position.coords;
         assert!((moved.norm() - 0.003).abs() < 1e-9, "moved {moved}");
         assert!(moved.z.abs() < 1e-12 && moved.x < 0.0);
+    }
+
+    /// A bar standing on its narrow side: its 90 x 30 mm top leaves a 24 mm lip 3 mm of room
+    /// either way across from the face's centre; 2 mm off the centre, 1 mm towards the near
+    /// edge and 5 mm away from it; along the face 33 mm; none past an edge.
+    #[test]
+    fn the_lip_has_the_room_the_face_leaves_along_a_direction() {
+        let model = CuboidModel {
+            name: "soap".into(),
+            size: Vector3::new(0.09, 0.06, 0.03),
+            mass: 0.11,
+            friction: 0.5,
+            colour: [220, 190, 150],
+            stable_faces: vec![FaceAxis::Z, FaceAxis::Y, FaceAxis::X],
+        };
+        // The 60 mm side up (model y along the world z), the 30 mm across the world x.
+        let standing = Pose::from_parts(
+            Translation3::new(0.5, 0.0, 0.035),
+            tightpack_workcell::nalgebra::UnitQuaternion::from_basis_unchecked(&[
+                Vector3::y(),
+                Vector3::z(),
+                Vector3::x(),
+            ]),
+        );
+        let at = |x: f64| PickPoint {
+            position: Point3::new(x, 0.0, 0.065),
+            normal: Vector3::z(),
+            flat_radius: 0.012,
+            score: 1.0,
+        };
+        let room = |x, d: Vector3<f64>| lip_room_along(&at(x), &model, &standing, 0.012, &d);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        assert!(close(room(0.5, Vector3::x()), 0.003));
+        assert!(close(room(0.5, -Vector3::x()), 0.003));
+        assert!(close(room(0.502, Vector3::x()), 0.001));
+        assert!(close(room(0.502, -Vector3::x()), 0.005));
+        assert!(close(room(0.5, Vector3::y()), 0.033));
+        assert_eq!(room(0.51, Vector3::x()), 0.0);
     }
 }

@@ -28,7 +28,7 @@ mod place_steps;
 mod release_pose;
 mod transit_planner;
 
-pub use approach_axis::{ToolTube, approach_axes, workable_pick_motion};
+pub use approach_axis::{ToolTube, approach_axes, lip_room_along, workable_pick_motion};
 pub use drop_above::drop_above_pose;
 pub use graspable_point::{GraspableParams, locally_graspable_point};
 pub use pick_motion::{PickMotion, PickParams, tool_rotation_facing};

@@ -7,6 +7,7 @@ use tightpack_bt::{
     StatefulAction, Status, TickContext,
 };
 use tightpack_workcell::motion_sequence::MotionSequence;
+use tightpack_workcell::nalgebra::Vector3;
 use tightpack_workcell::{ObjectEstimate, PickPoint, Pose};
 
 use super::workcell_access::{
@@ -14,8 +15,8 @@ use super::workcell_access::{
     robot_model, tool_pose, workcell, yaw_of,
 };
 use crate::{
-    PickParams, StepSpeeds, ToolTube, TransitPlanner, over_pick_pose, planned_pick_steps,
-    workable_pick_motion,
+    PickParams, StepSpeeds, ToolTube, TransitPlanner, lip_room_along, over_pick_pose,
+    planned_pick_steps, workable_pick_motion,
 };
 
 /// The largest cup tilt from a face's normal, as a fraction of the seal's angle tolerance: the
@@ -120,11 +121,14 @@ impl StatefulAction for Pick {
         let workcell = workcell(ctx)?;
         let pick = self.pick_point.get(ctx)?;
         let object = optional(ctx, &self.object)?;
-        let yaw = match &object {
-            Some(o) => object_yaw(
-                &model(workcell, Some(o.model.clone()))?,
-                &o.base_from_object,
-            ),
+        // The object's model and estimated pose: the cup's yaw, and the face the lip must
+        // stay on if the pick point moves.
+        let face_model = match &object {
+            Some(o) => Some((model(workcell, Some(o.model.clone()))?, o.base_from_object)),
+            None => None,
+        };
+        let yaw = match &face_model {
+            Some((m, pose)) => object_yaw(m, pose),
             None => yaw_of(&tool_pose(workcell)?),
         };
         let params = PickParams {
@@ -160,8 +164,15 @@ impl StatefulAction for Pick {
             .max(0.0);
         let tube = ToolTube::of_robot(planner.robot());
         let joints = arm_joints(workcell)?;
-        let max_shift = (pick.flat_radius - workcell.scene.suction.cup_radius).max(0.0);
-        let motion = workable_pick_motion(&pick, yaw, &params, (max_tilt, max_shift), |m| {
+        let cup_radius = workcell.scene.suction.cup_radius;
+        let seen_room = (pick.flat_radius - cup_radius).max(0.0);
+        // The lip may move as far as the flat patch seen around it, or the estimated face.
+        let room_along = |d: &Vector3<f64>| {
+            face_model.as_ref().map_or(seen_room, |(m, pose)| {
+                lip_room_along(&pick, m, pose, cup_radius, d).max(seen_room)
+            })
+        };
+        let motion = workable_pick_motion(&pick, yaw, &params, max_tilt, room_along, |m| {
             tube.is_none_or(|t| t.is_clear_of(&m.contact, planner.obstacles()))
                 && planner.reaches(&joints, &over_pick_pose(m, clear_height))
         });
