@@ -317,14 +317,7 @@ mod tests {
     /// edge and 5 mm away from it; along the face 33 mm; none past an edge.
     #[test]
     fn the_lip_has_the_room_the_face_leaves_along_a_direction() {
-        let model = CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.11,
-            friction: 0.5,
-            colour: [220, 190, 150],
-            stable_faces: vec![FaceAxis::Z, FaceAxis::Y, FaceAxis::X],
-        };
+        let model = crate::test_models::soap_bar();
         // The 60 mm side up (model y along the world z), the 30 mm across the world x.
         let standing = Pose::from_parts(
             Translation3::new(0.5, 0.0, 0.035),

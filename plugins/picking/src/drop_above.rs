@@ -28,20 +28,12 @@ pub fn drop_above_pose(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tightpack_workcell::FaceAxis;
     use tightpack_workcell::nalgebra::Vector3;
     use tightpack_workcell::pose::top_down_pose;
 
     #[test]
     fn drop_height_clears_the_longest_edge_and_keeps_the_orientation() {
-        let model = CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        };
+        let model = crate::test_models::soap_bar();
         let target = Pose::translation(0.6, 0.1, 0.115);
         let tool = top_down_pose(Vector3::new(0.3, 0.0, 0.4), 0.7);
         let drop = drop_above_pose(&model, &target, &tool, 0.02);

@@ -26,6 +26,8 @@ mod pick_motion;
 mod pick_steps;
 mod place_steps;
 mod release_pose;
+#[cfg(test)]
+mod test_models;
 mod transit_planner;
 
 pub use approach_axis::{ToolTube, approach_axes, lip_room_along, workable_pick_motion};

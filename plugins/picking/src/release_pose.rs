@@ -38,24 +38,12 @@ pub fn release_tool_pose(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tightpack_workcell::FaceAxis;
     use tightpack_workcell::nalgebra::UnitQuaternion;
     use tightpack_workcell::pose::top_down_pose;
 
-    fn soap() -> CuboidModel {
-        CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.1,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z],
-        }
-    }
-
     #[test]
     fn the_offset_under_the_cup_is_carried_to_the_target() {
-        let model = soap();
+        let model = crate::test_models::soap_bar();
         // Picked 1 cm off centre along the object's x, cup on the top face.
         let object = Pose::translation(0.4, 0.0, 0.3);
         let tool = top_down_pose(Vector3::new(0.41, 0.0, 0.315), 0.0);
@@ -81,7 +69,7 @@ mod tests {
 
     #[test]
     fn a_half_turned_target_is_reached_without_turning_the_wrist() {
-        let model = soap();
+        let model = crate::test_models::soap_bar();
         let object = Pose::translation(0.4, 0.0, 0.3);
         let tool = top_down_pose(Vector3::new(0.4, 0.0, 0.315), 0.0);
         let object_from_tool = object.inverse() * tool;
