@@ -109,7 +109,7 @@ pub fn lip_room_along(
     let at = base_from_object.inverse_transform_point(&pick.position);
     let along = to_object * direction;
     let half = model.half_extents();
-    CuboidModel::in_plane_axes(axis)
+    let room = CuboidModel::in_plane_axes(axis)
         .iter()
         .map(|a| {
             let (i, limit) = (a.index(), half[a.index()] - cup_radius);
@@ -124,7 +124,9 @@ pub fn lip_room_along(
                 ((limit * along[i].signum() - at[i]) / along[i]).max(0.0)
             }
         })
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min);
+    // A direction with no part in the face's plane moves the lip nowhere on it.
+    if room.is_finite() { room } else { 0.0 }
 }
 
 /// The tube behind the cup, as the robot model's collision cylinder of the tool body.
@@ -341,5 +343,6 @@ mod tests {
         assert!(close(room(0.502, -Vector3::x()), 0.005));
         assert!(close(room(0.5, Vector3::y()), 0.033));
         assert_eq!(room(0.51, Vector3::x()), 0.0);
+        assert_eq!(room(0.5, Vector3::z()), 0.0);
     }
 }
