@@ -48,11 +48,6 @@ impl TransitPlanner {
         self.robot.cartesian_path(start, goal, &options).is_ok()
     }
 
-    /// The arm's model.
-    pub fn robot(&self) -> &RobotModel {
-        &self.robot
-    }
-
     /// The boxes the planner keeps the arm clear of: every bin's floor and walls.
     pub fn obstacles(&self) -> &[Obstacle] {
         &self.obstacles

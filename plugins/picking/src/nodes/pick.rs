@@ -32,8 +32,9 @@ const TILT_OF_TOLERANCE: f64 = 2.0 / 3.0;
 ///
 /// The cup goes square to the face unless its tube would land on a bin wall there, or the arm
 /// cannot reach the pose above the pick: then it is tilted from the normal by up to
-/// `max_tilt_deg` (and two thirds of the cup's angle tolerance), the first tilt that clears
-/// the walls and is reachable ([`approach_axes`](crate::approach_axes)).
+/// `max_tilt_deg` (and two thirds of the cup's angle tolerance), at the pick point or with the
+/// lip moved the way it leans as far as the face leaves room, the first such motion that
+/// clears the walls and is reachable ([`workable_pick_motion`](crate::workable_pick_motion)).
 ///
 /// - **Success**: the cup holds the object, lifted; `object_from_tool` is its offset under the
 ///   cup (when `object` was given).
@@ -59,7 +60,8 @@ pub struct Pick {
     object_from_tool: Output<Pose>,
     reason: Output<String>,
     detail: Output<String>,
-    planner: Option<TransitPlanner>,
+    /// The transit planner and the tool's tube, both from the scene's robot model, read once.
+    planner: Option<(TransitPlanner, Option<ToolTube>)>,
     run: Option<(MotionSequence, Option<ObjectEstimate>)>,
 }
 
@@ -144,9 +146,11 @@ impl StatefulAction for Pick {
         if self.planner.is_none() {
             // Read once: the robot model of the scene's URDF.
             let robot = robot_model(workcell)?;
-            self.planner = Some(TransitPlanner::new(Arc::new(robot), &workcell.scene));
+            let tube = ToolTube::of_robot(&robot);
+            let planner = TransitPlanner::new(Arc::new(robot), &workcell.scene);
+            self.planner = Some((planner, tube));
         }
-        let Some(planner) = self.planner.as_ref() else {
+        let Some((planner, tube)) = self.planner.as_ref() else {
             return Ok(Status::Failure);
         };
         let rim = workcell
@@ -162,7 +166,6 @@ impl StatefulAction for Pick {
             .to_radians()
             .min(TILT_OF_TOLERANCE * workcell.scene.suction.angle_tolerance)
             .max(0.0);
-        let tube = ToolTube::of_robot(planner.robot());
         let joints = arm_joints(workcell)?;
         let cup_radius = workcell.scene.suction.cup_radius;
         let seen_room = (pick.flat_radius - cup_radius).max(0.0);
