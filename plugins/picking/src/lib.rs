@@ -4,7 +4,7 @@
 //!
 //! - [`PickMotion`]: approach, guarded descent along the face normal, lift; the cup square to
 //!   the face or, where the arm cannot take it there, tilted within the seal's tolerance
-//!   ([`approach_axes`], [`ToolTube`]).
+//!   ([`approach_axes`], the workcell's `ToolTube`).
 //! - [`release_tool_pose`]: the tool pose that puts the held object (with its offset under the
 //!   cup) at a target.
 //! - [`pick_steps`], [`planned_pick_steps`], [`transfer_steps`], [`release_steps`],
@@ -30,7 +30,7 @@ mod release_pose;
 mod test_models;
 mod transit_planner;
 
-pub use approach_axis::{ToolTube, approach_axes, lip_room_along, workable_pick_motion};
+pub use approach_axis::{approach_axes, lip_room_along, workable_pick_motion};
 pub use drop_above::drop_above_pose;
 pub use graspable_point::{GraspableParams, locally_graspable_point};
 pub use pick_motion::{PickMotion, PickParams, tool_rotation_facing};

@@ -70,6 +70,11 @@ impl WorkcellObstacles {
         &self.obstacles
     }
 
+    /// What box `index` of [`WorkcellObstacles::obstacles`] is (`wall -y of bin \`source\``).
+    pub fn name(&self, index: usize) -> Option<&str> {
+        self.names.get(index).map(String::as_str)
+    }
+
     /// A collision in words: `link \`iiwa_link_7\` hits the table`.
     pub fn describe(&self, collision: &LinkCollision) -> String {
         let what = match &collision.with {

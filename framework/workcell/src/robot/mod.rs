@@ -14,6 +14,7 @@
 //!   windowed yaw), damped least squares with null-space joint-limit avoidance and restarts.
 //! - Cartesian lines: [`RobotModel::cartesian_path`] gives a [`CartesianPath`] or a typed
 //!   [`PathError`] (unreachable, singular, joint jump, too fast, colliding).
+//! - [`ToolTube`]: the tube behind the cup, and whether it clears the walls.
 //! - Collisions: [`ArmCollisionChecker`] against [`Obstacle`] boxes (parry3d; the nalgebra to
 //!   glam conversion lives only in `parry_convert.rs`).
 //! - [`ReachabilityMap`]: the top-down pick map over the table (the paper's IK study), and its
@@ -34,6 +35,7 @@ mod reachability_image;
 mod reachability_map;
 mod robot_model;
 mod robot_model_error;
+mod tool_tube;
 mod transit_cache;
 mod transit_planner;
 mod urdf_loading;
@@ -60,5 +62,6 @@ pub use robot_model::{
     RobotModel,
 };
 pub use robot_model_error::RobotModelError;
+pub use tool_tube::{TUBE_MARGIN, ToolTube};
 pub use transit_cache::{TransitCache, TransitCacheError};
 pub use transit_planner::{TransitError, TransitOptions, TransitPath, plan_transit};

@@ -8,6 +8,7 @@ use tightpack_bt::{
 };
 use tightpack_workcell::motion_sequence::MotionSequence;
 use tightpack_workcell::nalgebra::Vector3;
+use tightpack_workcell::robot::ToolTube;
 use tightpack_workcell::{ObjectEstimate, PickPoint, Pose};
 
 use super::workcell_access::{
@@ -15,8 +16,8 @@ use super::workcell_access::{
     robot_model, tool_pose, workcell, yaw_of,
 };
 use crate::{
-    PickParams, StepSpeeds, ToolTube, TransitPlanner, lip_room_along, over_pick_pose,
-    planned_pick_steps, workable_pick_motion,
+    PickParams, StepSpeeds, TransitPlanner, lip_room_along, over_pick_pose, planned_pick_steps,
+    workable_pick_motion,
 };
 
 /// The largest cup tilt from a face's normal, as a fraction of the seal's angle tolerance: the
