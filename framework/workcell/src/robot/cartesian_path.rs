@@ -5,7 +5,8 @@
 //! by slerp). [`RobotModel::cartesian_path`] samples that line, solves IK at each sample seeded
 //! with the previous solution (no restarts, so the arm cannot silently switch branch), and
 //! rejects the motion with a typed [`PathError`] at the first sample that
-//! - has no IK solution near the previous one ([`PathError::Unreachable`]),
+//! - has no IK solution near the previous one ([`PathError::Unreachable`]; when a joint was
+//!   pinned at its limit there, [`PathError::JointLimit`]),
 //! - is near a singularity (manipulability below a threshold, or no IK solution right after a
 //!   sample with less than twice that threshold: [`PathError::Singularity`]),
 //! - needs a joint faster than its limit at the commanded tool speed
@@ -102,6 +103,23 @@ impl CartesianPath {
     }
 }
 
+/// How close to a limit a joint counts as pinned there, radians: 1°. The IK clamps to the
+/// limits but its limit-avoidance term keeps a pinned joint a fraction of a degree inside.
+const PINNED_AT_LIMIT: f64 = 0.017_453_292_519_943_295;
+
+/// The first joint of `q` within [`PINNED_AT_LIMIT`] of a position limit, with that limit.
+fn pinned_joint(model: &RobotModel, q: &[f64]) -> Option<(usize, f64)> {
+    q.iter()
+        .zip(model.limits())
+        .enumerate()
+        .find_map(|(i, (&v, l))| {
+            [l.lower, l.upper]
+                .into_iter()
+                .find(|limit| (v - limit).abs() <= PINNED_AT_LIMIT)
+                .map(|limit| (i, limit))
+        })
+}
+
 impl RobotModel {
     /// Plans the straight tool line from the pose at `q_start` to `base_from_tool_goal`.
     pub fn cartesian_path(
@@ -161,6 +179,15 @@ impl RobotModel {
                     orientation_error,
                     ..
                 }) => {
+                    // A joint pinned at its limit on the last good sample is why the next
+                    // one has no solution nearby.
+                    if let Some((i, limit)) = pinned_joint(self, previous) {
+                        return Err(PathError::JointLimit {
+                            at,
+                            joint: names[i].to_owned(),
+                            limit,
+                        });
+                    }
                     // Damped least squares stalls next to a singularity: when the last good
                     // sample was already poorly conditioned, that is the reason to report.
                     let previous_manipulability = manipulability_of(&self.jacobian(previous)?);

@@ -29,6 +29,17 @@ pub enum PathError {
         /// The threshold it fell below.
         threshold: f64,
     },
+    /// IK found no configuration near the previous sample's, which has a joint pinned at its
+    /// limit: the line needs that joint beyond it (a folded elbow, a wrist bent all the way).
+    #[error("joint `{joint}` is at its limit ({:.1}°) at {:.0}% of the path", .limit.to_degrees(), .at * 100.0)]
+    JointLimit {
+        /// Fraction of the path.
+        at: f64,
+        /// The joint.
+        joint: String,
+        /// The limit it is pinned at, radians.
+        limit: f64,
+    },
     /// Consecutive waypoints' IK solutions differ by more than allowed: the solution switched
     /// branch (an IK discontinuity).
     #[error("joint `{joint}` jumps by {:.1}° at {:.0}% of the path (at most {:.1}° per step)", .jump.to_degrees(), .at * 100.0, .max_jump.to_degrees())]
@@ -73,6 +84,7 @@ impl PathError {
         match self {
             PathError::Unreachable { at, .. }
             | PathError::Singularity { at, .. }
+            | PathError::JointLimit { at, .. }
             | PathError::JointJump { at, .. }
             | PathError::JointVelocityLimit { at, .. }
             | PathError::Collision { at, .. } => Some(*at),

@@ -188,3 +188,27 @@ fn descent_into_a_box_is_a_collision() {
             .is_ok()
     );
 }
+
+#[test]
+fn line_that_folds_the_elbow_past_its_limit_names_the_joint() {
+    // Top-down at z = 0.1 from 0.5 m towards the base: the elbow folds as the tool comes in
+    // and reaches joint 4's -120° limit at about 0.41 m, where the line leaves the arm.
+    let model = iiwa();
+    let start = start_at(&model, top_down_pose(Vector3::new(0.5, 0.0, 0.1), PI));
+    let goal = top_down_pose(Vector3::new(0.1, 0.0, 0.1), PI);
+    let error = model
+        .cartesian_path(&start, &goal, &CartesianPathOptions::default())
+        .unwrap_err();
+    match &error {
+        PathError::JointLimit { at, joint, limit } => {
+            assert!(*at > 0.15 && *at < 0.3, "at {at}");
+            assert_eq!(joint, "iiwa_joint_4");
+            assert!((limit.to_degrees() + 120.0).abs() < 1e-3, "{limit}");
+        }
+        other => panic!("expected the elbow's limit, got: {other}"),
+    }
+    assert_eq!(
+        error.to_string(),
+        "joint `iiwa_joint_4` is at its limit (-120.0°) at 22% of the path"
+    );
+}
