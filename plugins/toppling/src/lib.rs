@@ -7,7 +7,8 @@
 //! - [`get_offset`]: `θ = atan(s/z)`, `Δx`, `Δz` of the paper.
 //! - [`fit_support_plane`] and [`get_toppling_plane`]: `GetTopplingPlane` over a bin's cloud.
 //! - [`topple_geometry`] and [`topple_plan`]: the tool waypoints of the maneuver (`Π`).
-//! - [`choose_topple`] over [`tipping_directions`]: the best candidate the arm can execute.
+//! - [`choose_topple`] over [`tipping_directions`]: the best candidate the arm can execute,
+//!   its tube clear of the walls ([`tube_clear_along`]).
 //!
 //! - [`topple_steps`]: the arm and suction steps the `Topple` node runs.
 //!
@@ -24,6 +25,7 @@ mod topple_error;
 mod topple_plan;
 mod topple_steps;
 mod toppling_plane;
+mod tube_clearance;
 
 pub use get_offset::{ToppleOffset, get_offset};
 pub use held_object_filter::without_held_object;
@@ -31,15 +33,16 @@ pub use support_plane::{
     SupportPlane, SupportPlaneParams, fit_plane_least_squares, fit_support_plane,
 };
 pub use topple_choice::{
-    MAX_REFUSED_MOTIONS, MAX_REFUSED_PER_DIRECTION, TURN_COST, TURNS_DEG, ToppleRequest,
-    choose_topple, tipping_directions,
+    FARTHER_PATCH_SPACING, MAX_FARTHER_MOTIONS, MAX_REFUSED_MOTIONS, MAX_REFUSED_PER_DIRECTION,
+    TURN_COST, TURNS_DEG, ToppleRequest, choose_topple, tipping_directions,
 };
 pub use topple_error::ToppleError;
 pub use topple_plan::{
     ToppleGeometry, ToppleParams, TopplePlan, needs_topple, topple_geometry, topple_plan,
 };
 pub use topple_steps::{ToppleSpeeds, topple_steps};
-pub use toppling_plane::{TopplingPlane, TopplingPlaneParams, get_toppling_plane};
+pub use toppling_plane::{TopplingPlane, TopplingPlaneParams, get_toppling_plane, toppling_planes};
+pub use tube_clearance::{TUBE_SAMPLES_PER_SEGMENT, tube_clear_along};
 
 use tightpack_bt::Registry;
 

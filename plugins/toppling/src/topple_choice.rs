@@ -14,7 +14,7 @@ use tightpack_workcell::{CuboidModel, FaceAxis, Pose};
 
 use crate::{
     ToppleError, ToppleGeometry, ToppleParams, TopplePlan, TopplingPlane, TopplingPlaneParams,
-    get_toppling_plane, topple_geometry, topple_plan,
+    topple_geometry, topple_plan, toppling_planes,
 };
 
 /// The wrist turns about the vertical tried for each direction, degrees (0 first: no turn).
@@ -29,6 +29,12 @@ pub const MAX_REFUSED_MOTIONS: usize = 18;
 /// direction is tried: the turns of one direction tilt the wrist the same way, so a wall that
 /// refuses the first few refuses the rest, while another direction tilts it away.
 pub const MAX_REFUSED_PER_DIRECTION: usize = 3;
+/// How many motions over the farther patches may be refused after the nearest ones were
+/// (each check costs under a millisecond).
+pub const MAX_FARTHER_MOTIONS: usize = 400;
+/// The least distance between two farther patches of one turn, metres: closer ones are
+/// nearly the same motion.
+pub const FARTHER_PATCH_SPACING: f64 = 0.02;
 
 /// The tipping directions to try, in order: toward the bin's centre from the object (the arm's
 /// reach is best there), away from it, then along the bin's long and short sides (a tilted
@@ -78,11 +84,20 @@ pub struct ToppleRequest<'a> {
     pub params: ToppleParams,
 }
 
-/// The best topple over `directions` whose motion `executable` accepts (it answers why not),
-/// trying the directions in order and each one's patches best score first; at most
-/// [`MAX_REFUSED_PER_DIRECTION`] are refused per direction and [`MAX_REFUSED_MOTIONS`] in all. Fails with the last patch-search error when no
-/// direction has a free patch, and with [`ToppleError::Refused`] when every candidate tried
-/// was refused.
+/// The best topple over `directions` whose motion `executable` accepts (it answers why not).
+///
+/// First each direction's wrist turns over the best patch of each, in the order of the
+/// directions and each one's patches best score first; at most [`MAX_REFUSED_PER_DIRECTION`]
+/// are refused per direction and [`MAX_REFUSED_MOTIONS`] in all. When the arm refuses them,
+/// the farther patches of every turn and direction follow, best score first, at least
+/// [`FARTHER_PATCH_SPACING`] apart and at most [`MAX_FARTHER_MOTIONS`] of them: the object may
+/// be toppled anywhere free in the bin, and where the arm folds up or hits a wall over the
+/// patch next to the object, it often does not a few centimetres away. A motion check costs
+/// under a millisecond; the patch search (about 50 ms) is done once per turn.
+///
+/// Fails with the last patch-search error when no direction has a free patch, and with
+/// [`ToppleError::Refused`] (every candidate counted, the first refusal quoted) when every
+/// candidate tried was refused.
 pub fn choose_topple(
     request: &ToppleRequest<'_>,
     directions: &[Vector2<f64>],
@@ -91,18 +106,30 @@ pub fn choose_topple(
     let held = request.held;
     let mut last_error = None;
     let mut refused: Vec<String> = Vec::new();
+    // Every patch but the best of each turn, for the second round.
+    let mut farther: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
+    // Opposite directions give the same tip for some turns: each tip is searched once, by
+    // its turn and tipping direction.
+    let mut searched: Vec<(usize, Vector2<f64>, Option<TopplingPlane>)> = Vec::new();
     for &direction in directions {
         if refused.len() >= MAX_REFUSED_MOTIONS {
             break;
         }
         let mut candidates: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
-        for turn in TURNS_DEG.map(f64::to_radians) {
+        for (k, turn) in TURNS_DEG.map(f64::to_radians).into_iter().enumerate() {
             let turned = Pose::from_parts(
                 held.translation,
                 UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn) * held.rotation,
             );
             let geometry = topple_geometry(request.model, &turned, request.face, direction)?;
-            let found = get_toppling_plane(
+            if let Some((_, _, best)) = searched
+                .iter()
+                .find(|(j, d, _)| *j == k && *d == geometry.direction)
+            {
+                candidates.extend(best.map(|patch| (geometry, patch, turned)));
+                continue;
+            }
+            let found = toppling_planes(
                 request.points,
                 geometry.footprint_length(),
                 geometry.width,
@@ -112,13 +139,23 @@ pub fn choose_topple(
                     stand_length: Some(geometry.s),
                     ..request.search
                 },
+                FARTHER_PATCH_SPACING,
             );
             match found {
-                Ok(mut patch) => {
-                    patch.score += TURN_COST * turn.abs();
-                    candidates.push((geometry, patch, turned));
+                Ok(patches) => {
+                    let mut patches = patches.into_iter().map(|mut patch| {
+                        patch.score += TURN_COST * turn.abs();
+                        patch
+                    });
+                    let best = patches.next();
+                    searched.push((k, geometry.direction, best));
+                    candidates.extend(best.map(|patch| (geometry, patch, turned)));
+                    farther.extend(patches.map(|patch| (geometry, patch, turned)));
                 }
-                Err(e) => last_error = Some(e),
+                Err(e) => {
+                    searched.push((k, geometry.direction, None));
+                    last_error = Some(e);
+                }
             }
         }
         candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
@@ -129,8 +166,17 @@ pub fn choose_topple(
             {
                 break;
             }
-            let tool = turned * request.object_from_tool;
-            let plan = topple_plan(&geometry, &turned, &tool, &patch, &request.params)?;
+            let plan = candidate_plan(request, &geometry, &patch, &turned)?;
+            match executable(&plan) {
+                Ok(()) => return Ok(plan),
+                Err(why) => refused.push(why),
+            }
+        }
+    }
+    if !refused.is_empty() {
+        farther.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
+        for (geometry, patch, turned) in farther.into_iter().take(MAX_FARTHER_MOTIONS) {
+            let plan = candidate_plan(request, &geometry, &patch, &turned)?;
             match executable(&plan) {
                 Ok(()) => return Ok(plan),
                 Err(why) => refused.push(why),
@@ -144,6 +190,18 @@ pub fn choose_topple(
         });
     }
     Err(last_error.unwrap_or(ToppleError::NoDirection))
+}
+
+/// The motion of one candidate: the held object turned about the vertical, tipped over
+/// `patch` as `geometry` says.
+fn candidate_plan(
+    request: &ToppleRequest<'_>,
+    geometry: &ToppleGeometry,
+    patch: &TopplingPlane,
+    turned: &Pose,
+) -> Result<TopplePlan, ToppleError> {
+    let tool = turned * request.object_from_tool;
+    topple_plan(geometry, turned, &tool, patch, &request.params)
 }
 
 #[cfg(test)]
@@ -227,18 +285,22 @@ mod tests {
             Err(format!("segment to waypoint 6: reason {}", asked.len()))
         })
         .expect_err("all refused");
-        // Each direction has a patch for every wrist turn; three of each are asked about.
-        assert_eq!(asked.len(), 4 * MAX_REFUSED_PER_DIRECTION);
+        // Each direction has a patch for every wrist turn; three of each are asked about,
+        // then the farther patches up to their cap (a 30 cm floor has more than that).
+        assert_eq!(
+            asked.len(),
+            4 * MAX_REFUSED_PER_DIRECTION + MAX_FARTHER_MOTIONS
+        );
         assert_eq!(
             err,
             ToppleError::Refused {
-                refused: 12,
+                refused: 412,
                 best: "segment to waypoint 6: reason 1".into(),
             }
         );
         assert!(
             err.to_string()
-                .starts_with("the arm can execute none of the 12 toppling motions")
+                .starts_with("the arm can execute none of the 412 toppling motions")
         );
     }
 
@@ -258,8 +320,38 @@ mod tests {
             Err("refused".into())
         })
         .expect_err("all refused");
-        assert_eq!(asked, MAX_REFUSED_MOTIONS);
-        assert!(matches!(err, ToppleError::Refused { refused: 18, .. }));
+        assert_eq!(asked, MAX_REFUSED_MOTIONS + MAX_FARTHER_MOTIONS);
+        assert!(matches!(err, ToppleError::Refused { refused: 418, .. }));
+    }
+
+    #[test]
+    fn farther_patches_are_tried_when_the_arm_refuses_every_nearest_one() {
+        let (points, model) = (floor(), soap());
+        let request = request(&points, &model);
+        let directions = [Vector2::x(), -Vector2::x()];
+        let object = request.held.translation.vector.xy();
+        // The arm refuses any motion whose object lands within 6 cm of where it is held.
+        let near = |plan: &TopplePlan| {
+            (plan.object_at_plane.translation.vector.xy() - object).norm() < 0.06
+        };
+        let mut asked = Vec::new();
+        let plan = choose_topple(&request, &directions, |plan| {
+            asked.push(near(plan));
+            if near(plan) {
+                Err("near".into())
+            } else {
+                Ok(())
+            }
+        })
+        .expect("a farther patch");
+        assert!(!near(&plan));
+        // Every nearest candidate (three per direction) was refused first.
+        assert!(asked.len() > 2 * MAX_REFUSED_PER_DIRECTION);
+        assert!(asked[..2 * MAX_REFUSED_PER_DIRECTION].iter().all(|n| *n));
+        // The farther patches come best score first: the one taken is the nearest allowed,
+        // within a patch spacing of 6 cm.
+        let d = (plan.object_at_plane.translation.vector.xy() - object).norm();
+        assert!(d < 0.06 + FARTHER_PATCH_SPACING + 0.02, "{d}");
     }
 
     #[test]

@@ -179,6 +179,21 @@ impl TopplePlan {
         all
     }
 
+    /// The waypoints as they run when the guarded descent stops only at its aim, `press_depth`
+    /// below the plane (the object meets the floor lower than seen): approach, contact, the
+    /// arc re-anchored there, retreat. With [`TopplePlan::waypoints`] this brackets the motion
+    /// the arm will execute.
+    pub fn pressed_waypoints(&self) -> Vec<Pose> {
+        let planned_end = self.tip.last().copied().unwrap_or(self.at_plane);
+        let lift = self.retreat.translation.vector - planned_end.translation.vector;
+        let tip = self.tip_from(&self.contact);
+        let end = tip.last().copied().unwrap_or(self.contact);
+        let mut all = vec![self.approach, self.contact];
+        all.extend(tip);
+        all.push(Translation3::from(lift) * end);
+        all
+    }
+
     /// The arc re-anchored where the guarded descent really stopped: every tip waypoint moved
     /// by `actual − at_plane` (the object met the plane a little higher or lower than seen).
     pub fn tip_from(&self, actual: &Pose) -> Vec<Pose> {
@@ -373,6 +388,28 @@ mod tests {
         let end_object = arc.last().copied().expect("arc") * tool_from_object;
         let cog = end_object.translation.vector;
         assert!((cog.y - plan.pivot.y).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_pressed_motion_runs_the_same_arc_from_the_descent_s_aim() {
+        let model = soap();
+        let (object, tool) = standing_soap();
+        let g = topple_geometry(&model, &object, FaceAxis::Z, Vector2::new(0.0, 1.0))
+            .expect("geometry");
+        let patch = floor_patch(0.4, 0.13, g.yaw());
+        let params = ToppleParams::default();
+        let plan = topple_plan(&g, &object, &tool, &patch, &params).expect("plan");
+        let planned = plan.waypoints();
+        let pressed = plan.pressed_waypoints();
+        assert_eq!(pressed.len(), planned.len());
+        assert_eq!(pressed[0], plan.approach);
+        assert_eq!(pressed[1], plan.contact);
+        // Every later waypoint is the planned one `press_depth` lower, rotations unchanged.
+        for (p, q) in pressed[1..].iter().zip(&planned[1..]) {
+            let drop = q.translation.vector - p.translation.vector;
+            assert!((drop - Vector3::z() * params.press_depth).norm() < 1e-12);
+            assert!(p.rotation.angle_to(&q.rotation) < 1e-12);
+        }
     }
 
     #[test]

@@ -115,6 +115,23 @@ pub fn get_toppling_plane(
     preferred: Vector2<f64>,
     params: &TopplingPlaneParams,
 ) -> Result<TopplingPlane, ToppleError> {
+    let mut patches = toppling_planes(points, length, width, yaw, preferred, params, 0.0)?;
+    Ok(patches.swap_remove(0))
+}
+
+/// Every free patch of [`get_toppling_plane`]'s search, best first, thinned so that no two
+/// centres lie closer than `spacing` in xy (a better patch keeps its place; `0` keeps every
+/// accepted search position). The first is [`get_toppling_plane`]'s answer; the others are
+/// where to topple when the arm cannot execute the motion over the best one.
+pub fn toppling_planes(
+    points: &[Point3<f64>],
+    length: f64,
+    width: f64,
+    yaw: f64,
+    preferred: Vector2<f64>,
+    params: &TopplingPlaneParams,
+    spacing: f64,
+) -> Result<Vec<TopplingPlane>, ToppleError> {
     if points.len() < 3 {
         return Err(ToppleError::NoSupportPlane {
             points: points.len(),
@@ -131,7 +148,7 @@ pub fn get_toppling_plane(
     let nx = ((map.max.x - map.min.x) / params.search_step).floor() as i64;
     let ny = ((map.max.y - map.min.y) / params.search_step).floor() as i64;
     let mut cells = Vec::new();
-    let mut best: Option<TopplingPlane> = None;
+    let mut accepted: Vec<TopplingPlane> = Vec::new();
     for i in 0..=nx {
         for j in 0..=ny {
             let c = Vector2::new(
@@ -141,19 +158,27 @@ pub fn get_toppling_plane(
             let Some((plane, extra)) = footprint.evaluate(&map, c, params, &mut cells) else {
                 continue;
             };
-            let score = (c - preferred).norm() + extra;
-            // Strictly better only: ties keep the first in grid order (deterministic).
-            if best.is_none_or(|b| score < b.score) {
-                best = Some(TopplingPlane {
-                    plane,
-                    centre: plane.point_at(c.x, c.y),
-                    yaw,
-                    score,
-                });
-            }
+            accepted.push(TopplingPlane {
+                plane,
+                centre: plane.point_at(c.x, c.y),
+                yaw,
+                score: (c - preferred).norm() + extra,
+            });
         }
     }
-    best.ok_or(no_patch)
+    // A stable sort: equal scores keep the grid order (deterministic).
+    accepted.sort_by(|a, b| a.score.total_cmp(&b.score));
+    let mut kept: Vec<TopplingPlane> = Vec::new();
+    for patch in accepted {
+        let xy = patch.centre.xy();
+        if spacing <= 0.0 || kept.iter().all(|k| (k.centre.xy() - xy).norm() >= spacing) {
+            kept.push(patch);
+        }
+    }
+    if kept.is_empty() {
+        return Err(no_patch);
+    }
+    Ok(kept)
 }
 
 /// Which part of the footprint a cell lies under (the order is the strictness: a cell under
@@ -508,6 +533,37 @@ mod tests {
         assert!(clear_x || clear_y, "patch at {c:?} overlaps the object");
         // Inside the floor.
         assert!(c.x.abs() <= 0.15 - length / 2.0 && c.y.abs() <= 0.15 - width / 2.0);
+    }
+
+    #[test]
+    fn every_free_patch_is_listed_best_first_and_spaced() {
+        let mut points = floor(-0.15, 0.15, -0.15, 0.15);
+        block(&mut points, 0.1, 0.1, 0.045, 0.045, 0.03);
+        let params = TopplingPlaneParams::default();
+        let preferred = Vector2::new(0.0, 0.0);
+        let patches = toppling_planes(&points, 0.09, 0.09, 0.0, preferred, &params, 0.02)
+            .expect("free floor");
+        let best =
+            get_toppling_plane(&points, 0.09, 0.09, 0.0, preferred, &params).expect("free floor");
+        assert_eq!(patches[0], best);
+        assert!(patches.len() > 10, "{} patches", patches.len());
+        for (i, a) in patches.iter().enumerate() {
+            // Best first: the scores never decrease.
+            if let Some(b) = patches.get(i + 1) {
+                assert!(a.score <= b.score);
+            }
+            for b in &patches[i + 1..] {
+                assert!((a.centre.xy() - b.centre.xy()).norm() >= 0.02);
+            }
+            // None overlaps the block in the corner (its margin included).
+            let clear_x = (a.centre.x - 0.1).abs() >= 0.045 + 0.045 + 0.01 - 0.011;
+            let clear_y = (a.centre.y - 0.1).abs() >= 0.045 + 0.045 + 0.01 - 0.011;
+            assert!(clear_x || clear_y, "patch at {:?}", a.centre);
+        }
+        // Unspaced, every accepted search position is listed.
+        let all =
+            toppling_planes(&points, 0.09, 0.09, 0.0, preferred, &params, 0.0).expect("free floor");
+        assert!(all.len() > 4 * patches.len());
     }
 
     #[test]

@@ -9,12 +9,12 @@ use tightpack_bt::{
 use tightpack_workcell::hardware::Workcell;
 use tightpack_workcell::motion_sequence::MotionSequence;
 use tightpack_workcell::nalgebra::Point3;
-use tightpack_workcell::robot::{ArmLineCheck, RobotModel, WorkcellObstacles};
+use tightpack_workcell::robot::{ArmLineCheck, RobotModel, ToolTube, WorkcellObstacles};
 use tightpack_workcell::{FaceAxis, ObjectEstimate, PointCloud, Pose};
 
 use crate::{
     ToppleError, ToppleParams, ToppleRequest, ToppleSpeeds, TopplingPlaneParams, choose_topple,
-    needs_topple, tipping_directions, topple_steps, without_held_object,
+    needs_topple, tipping_directions, topple_steps, tube_clear_along, without_held_object,
 };
 
 /// Reorients the held object (Algorithm 1): finds a free patch of the bin's support plane,
@@ -49,7 +49,8 @@ pub struct Topple {
     reason: Output<String>,
     detail: Output<String>,
     sequence: Option<MotionSequence>,
-    line_check: Option<ArmLineCheck>,
+    /// The arm's line check and the tool's tube, read once from the robot model.
+    line_check: Option<(ArmLineCheck, Option<ToolTube>)>,
 }
 
 fn parse_face(text: &str) -> Result<FaceAxis, String> {
@@ -279,12 +280,13 @@ impl StatefulAction for Topple {
                 .map_err(|e| NodeError::new(format!("the robot model: {e}")))?;
             let robot = RobotModel::from_urdf_str(&urdf)
                 .map_err(|e| NodeError::new(format!("the robot model: {e}")))?;
-            self.line_check = Some(ArmLineCheck::new(
-                Arc::new(robot),
-                WorkcellObstacles::of_scene(scene),
+            let tube = ToolTube::of_robot(&robot);
+            self.line_check = Some((
+                ArmLineCheck::new(Arc::new(robot), WorkcellObstacles::of_scene(scene)),
+                tube,
             ));
         }
-        let Some(check) = self.line_check.as_ref() else {
+        let Some((check, tube)) = self.line_check.as_ref() else {
             return Ok(Status::Failure);
         };
         let joints = workcell
@@ -294,7 +296,15 @@ impl StatefulAction for Topple {
             .joint_positions();
         let directions = tipping_directions(&bin, held.translation.vector.xy());
         let plan = match choose_topple(&request, &directions, |plan| {
-            check.line_through(&joints, &plan.waypoints()).map(|_| ())
+            // Both ends of where the guarded descent may stop: at the plane seen, and at its aim
+            // below it (the arc runs from where it stops).
+            for waypoints in [plan.waypoints(), plan.pressed_waypoints()] {
+                check.line_through(&joints, &waypoints)?;
+                if let Some(tube) = tube {
+                    tube_clear_along(tube, &waypoints, check.obstacles())?;
+                }
+            }
+            Ok(())
         }) {
             Ok(plan) => plan,
             Err(e) => return self.fail(ctx, topple_reason(&e), e),
