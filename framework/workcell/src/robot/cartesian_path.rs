@@ -106,18 +106,36 @@ impl CartesianPath {
 /// How close to a limit a joint counts as pinned there, radians: 1°. The IK clamps to the
 /// limits but its limit-avoidance term keeps a pinned joint a fraction of a degree inside.
 const PINNED_AT_LIMIT: f64 = 0.017_453_292_519_943_295;
+/// How far a pinned joint's limit is moved to ask whether it is what stops the line: 20°.
+const RELAXED_LIMIT: f64 = 0.349_065_850_398_865_9;
 
-/// The first joint of `q` within [`PINNED_AT_LIMIT`] of a position limit, with that limit.
-fn pinned_joint(model: &RobotModel, q: &[f64]) -> Option<(usize, f64)> {
-    q.iter()
-        .zip(model.limits())
-        .enumerate()
-        .find_map(|(i, (&v, l))| {
-            [l.lower, l.upper]
-                .into_iter()
-                .find(|limit| (v - limit).abs() <= PINNED_AT_LIMIT)
-                .map(|limit| (i, limit))
-        })
+/// The first joint of `q` pinned within [`PINNED_AT_LIMIT`] of a position limit without which
+/// `target` would be solved from `q` (its limit moved by [`RELAXED_LIMIT`]), with that limit.
+/// A joint pinned but idle, like the flange's roll on a stretch out of reach, is not the
+/// reason and is not named.
+fn pinned_joint(
+    model: &RobotModel,
+    q: &[f64],
+    target: &Isometry3<f64>,
+    ik: &IkOptions,
+) -> Option<(usize, f64)> {
+    (0..q.len()).find_map(|i| {
+        let l = model.limits().get(i)?;
+        let limit = [l.lower, l.upper]
+            .into_iter()
+            .find(|limit| (q[i] - limit).abs() <= PINNED_AT_LIMIT)?;
+        let mut relaxed = model.clone();
+        let widened = relaxed.limits.get_mut(i)?;
+        if limit == widened.lower {
+            widened.lower -= RELAXED_LIMIT;
+        } else {
+            widened.upper += RELAXED_LIMIT;
+        }
+        relaxed
+            .solve_ik(&IkTarget::Pose(*target), q, ik)
+            .ok()
+            .map(|_| (i, limit))
+    })
 }
 
 impl RobotModel {
@@ -179,9 +197,9 @@ impl RobotModel {
                     orientation_error,
                     ..
                 }) => {
-                    // A joint pinned at its limit on the last good sample is why the next
-                    // one has no solution nearby.
-                    if let Some((i, limit)) = pinned_joint(self, previous) {
+                    // A joint pinned at its limit on the last good sample, without which the
+                    // next one would be solved, is why it has no solution nearby.
+                    if let Some((i, limit)) = pinned_joint(self, previous, &pose, &ik) {
                         return Err(PathError::JointLimit {
                             at,
                             joint: names[i].to_owned(),

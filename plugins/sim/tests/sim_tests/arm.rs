@@ -1,21 +1,31 @@
 //! The arm: follows accepted paths at its speed, refuses what the robot model refuses, halts
 //! where it is, pushes objects, stops a guarded move on contact.
 
+use std::f64::consts::PI;
+
 use tightpack_workcell::hardware::{ForceGuard, MotionError, MotionStatus};
+use tightpack_workcell::nalgebra::Vector3;
+use tightpack_workcell::pose::top_down_pose;
 
 use super::fixture::{FLOOR_Z, TARGET, down_at, empty_world, go_to, lay_soap, line_to};
 
 #[test]
 fn a_path_out_of_reach_is_rejected_with_a_reason() {
     let mut world = empty_world();
-    go_to(&mut world, down_at(0.6, 0.0, 0.2));
+    // Yaw π: the arm's natural yaw on the x axis (joint 7 mid-range), so that the line runs
+    // until the arm is stretched; at yaw 0 joint 7 starts 5° from its limit and stops it first.
+    go_to(&mut world, top_down_pose(Vector3::new(0.6, 0.0, 0.2), PI));
     let before = world.tool_pose();
     // Slowly, so that no joint speed limit refuses the line before its end is out of reach.
-    let far = down_at(1.6, 0.0, 0.2);
+    let far = top_down_pose(Vector3::new(1.6, 0.0, 0.2), PI);
     match world.move_cartesian(&[far], 0.01, None) {
         Err(MotionError::Rejected(reason)) => {
             assert!(reason.contains("segment to waypoint 0"), "{reason}");
-            assert!(reason.contains("out of reach"), "{reason}");
+            // The arm stretches out at 0.82 m, a fifth of the way: the edge of its reach.
+            assert!(
+                reason.contains("singularity at 21% of the path"),
+                "{reason}"
+            );
         }
         other => panic!("expected a rejection, got {other:?}"),
     }
