@@ -111,6 +111,8 @@ pub fn choose_topple(
     // Opposite directions give the same tip for some turns: each tip is searched once, by
     // its turn and tipping direction.
     let mut searched: Vec<(usize, Vector2<f64>, Option<TopplingPlane>)> = Vec::new();
+    // The candidates the first round checked.
+    let mut tried: Vec<(ToppleGeometry, TopplingPlane, Pose)> = Vec::new();
     for &direction in directions {
         if refused.len() >= MAX_REFUSED_MOTIONS {
             break;
@@ -160,21 +162,30 @@ pub fn choose_topple(
         }
         candidates.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
         let refused_before = refused.len();
-        for (geometry, patch, turned) in candidates {
+        let mut candidates = candidates.into_iter();
+        for candidate in candidates.by_ref() {
             if refused.len() >= MAX_REFUSED_MOTIONS
                 || refused.len() - refused_before >= MAX_REFUSED_PER_DIRECTION
             {
+                farther.push(candidate);
                 break;
             }
-            let plan = candidate_plan(request, &geometry, &patch, &turned)?;
+            let (geometry, patch, turned) = &candidate;
+            let plan = candidate_plan(request, geometry, patch, turned)?;
             match executable(&plan) {
                 Ok(()) => return Ok(plan),
                 Err(why) => refused.push(why),
             }
+            tried.push(candidate);
         }
+        // A turn's best patch left unchecked by the caps waits with the farther ones.
+        farther.extend(candidates);
     }
     if !refused.is_empty() {
         farther.sort_by(|a, b| a.1.score.total_cmp(&b.1.score));
+        // A tip whose best patch was left over in one direction and checked in another.
+        farther.retain(|c| !tried.contains(c));
+        farther.dedup();
         for (geometry, patch, turned) in farther.into_iter().take(MAX_FARTHER_MOTIONS) {
             let plan = candidate_plan(request, &geometry, &patch, &turned)?;
             match executable(&plan) {
