@@ -183,8 +183,8 @@ fn the_multi_layer_demo_packs_both_layers() {
 }
 
 /// The toothpaste demonstration (the paper: 4 boxes, every run placed them): V1 unchanged on
-/// 19 cm boxes, the target grid 5 mm apart. Seed 0 packs today, with one topple (seeds 0, 1
-/// and 4 of 0-4).
+/// 19 cm boxes, the target grid 5 mm apart. Seed 0 packs today, with one topple (every one of
+/// seeds 0-4 does).
 #[test]
 fn the_toothpaste_demo_packs_its_four_boxes() {
     let r = packed_demo("toothpaste", 0);
@@ -192,12 +192,23 @@ fn the_toothpaste_demo_packs_its_four_boxes() {
 }
 
 /// The heterogeneous demonstration (the paper: the toothpaste boxes first, then the soaps,
-/// into two bins by kind). Seed 0 packs both bins today (seeds 0-4: 7, 7, 6, 5, 7 of 7, seeds
-/// 0, 1 and 4 packed).
+/// into two bins by kind). Seed 0 packs both bins today (seeds 0-4: 7, 7, 7, 5, 7 of 7).
 #[test]
 fn the_heterogeneous_demo_packs_both_kinds_into_their_bins() {
     let r = packed_demo("heterogeneous", 0);
     assert_eq!(r.metrics.targets, 7, "{r}");
+}
+
+/// A topple the arm cannot make next to the object is made a few centimetres away: on
+/// heterogeneous seed 1 the arm refuses every wrist turn over the best patch of each
+/// direction for a toothpaste box in the middle of the source bin, and `Topple` goes on to the
+/// farther free patches (it tips the box 3 cm away). Before it did, the box stayed in the
+/// source bin and the episode ended 6 of 7.
+#[test]
+fn a_topple_refused_next_to_the_object_is_made_over_a_farther_patch() {
+    let r = packed_demo("heterogeneous", 1);
+    assert_eq!(r.metrics.targets, 7, "{r}");
+    assert!(r.metrics.topples >= 1, "{r}");
 }
 
 /// The no-clearance demonstration (the paper: the bin exactly the grid's footprint): V1 on a
