@@ -165,6 +165,7 @@ mod tests {
             base_from_bin: Pose::identity(),
             inner_size: Vector3::new(0.27, 0.18, 0.06),
             wall_thickness: 0.005,
+            floor_thickness: 0.005,
             wall_compliance: WallCompliance {
                 stiffness: 2000.0,
                 damping: 20.0,

@@ -305,6 +305,7 @@ mod tests {
             // A 3×3 grid of soaps, 90 × 60 each, with no clearance.
             inner_size: Vector3::new(0.27, 0.18, 0.08),
             wall_thickness: 0.01,
+            floor_thickness: 0.01,
             wall_compliance: crate::test_scene::source_bin().wall_compliance,
         }
     }

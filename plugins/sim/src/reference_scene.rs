@@ -43,6 +43,7 @@ pub fn reference_bin(name: &str, x: f64, y: f64, inner_size: Vector3<f64>) -> Bi
         base_from_bin: pose_from_position_rpy([x, y, 0.005], [0.0, 0.0, 0.0]),
         inner_size,
         wall_thickness: 0.005,
+        floor_thickness: 0.005,
         wall_compliance: WallCompliance {
             stiffness: 2000.0,
             damping: 20.0,

@@ -50,6 +50,7 @@ const BIN_KEYS: &[&str] = &[
     "pose",
     "inner_size",
     "wall_thickness",
+    "floor_thickness",
     "wall_compliance",
 ];
 const COMPLIANCE_KEYS: &[&str] = &["stiffness", "damping", "max_deflection"];
@@ -252,11 +253,17 @@ impl SceneLoader<'_> {
         positive_components(r, size_node, &inner_size, "inner size")?;
         let c_node = r.required(&map, "wall_compliance")?;
         let c = r.map(c_node, "wall compliance", COMPLIANCE_KEYS)?;
+        let wall_thickness = r.positive(r.required(&map, "wall_thickness")?, Quantity::Length)?;
+        let floor_thickness = match map.get("floor_thickness") {
+            Some(node) => r.positive(node, Quantity::Length)?,
+            None => wall_thickness,
+        };
         Ok(Bin {
             name: r.string(r.required(&map, "name")?)?,
             base_from_bin: r.pose(r.required(&map, "pose")?)?,
             inner_size,
-            wall_thickness: r.positive(r.required(&map, "wall_thickness")?, Quantity::Length)?,
+            wall_thickness,
+            floor_thickness,
             wall_compliance: WallCompliance {
                 stiffness: r.positive(r.required(&c, "stiffness")?, Quantity::Stiffness)?,
                 damping: r.non_negative(r.required(&c, "damping")?, Quantity::Damping)?,

@@ -54,8 +54,12 @@ pub struct Bin {
     pub base_from_bin: Pose,
     /// Inner size: x and y of the floor, z the wall height above the floor, metres.
     pub inner_size: Vector3<f64>,
-    /// Thickness of walls and floor, metres.
+    /// Thickness of the walls, metres.
     pub wall_thickness: f64,
+    /// Thickness of the floor, metres: the floor reaches this far down from the bin frame, so
+    /// a tray on a solid stand (a staging station above the table) is a bin whose floor
+    /// reaches down to the table. Scene files default it to `wall_thickness`.
+    pub floor_thickness: f64,
     /// How the walls give.
     pub wall_compliance: WallCompliance,
 }
@@ -65,11 +69,12 @@ impl Bin {
     /// The floor comes first, then the walls in [`BinWall::ALL`] order.
     pub fn boxes(&self) -> Vec<(Pose, Vector3<f64>)> {
         let t = self.wall_thickness;
+        let f = self.floor_thickness;
         let s = self.inner_size;
         let mut boxes = Vec::with_capacity(5);
-        let floor = Vector3::new(s.x / 2.0 + t, s.y / 2.0 + t, t / 2.0);
+        let floor = Vector3::new(s.x / 2.0 + t, s.y / 2.0 + t, f / 2.0);
         boxes.push((
-            self.base_from_bin * Translation3::new(0.0, 0.0, -t / 2.0),
+            self.base_from_bin * Translation3::new(0.0, 0.0, -f / 2.0),
             floor,
         ));
         for wall in BinWall::ALL {
@@ -169,6 +174,7 @@ mod tests {
             ),
             inner_size: Vector3::new(0.189, 0.279, 0.08),
             wall_thickness: 0.005,
+            floor_thickness: 0.005,
             wall_compliance: WallCompliance {
                 stiffness: 3000.0,
                 damping: 30.0,

@@ -25,6 +25,7 @@ fn bin(x: f64, y: f64, z: f64) -> Bin {
         ),
         inner_size: Vector3::new(x, y, z),
         wall_thickness: 0.005,
+        floor_thickness: 0.005,
         wall_compliance: WallCompliance {
             stiffness: 3000.0,
             damping: 30.0,

@@ -110,6 +110,39 @@ fn default_scene_loads_from_disk_and_embedded() {
     assert!(urdf.contains("suction_cup"));
 }
 
+/// The narrow-face scene's staging station: a tray whose floor reaches down to the table as
+/// its stand (`floor_thickness`), clear of both bins; a bin without the key has a floor as
+/// thick as its walls.
+#[test]
+fn a_staging_tray_stands_on_its_floor_down_to_the_table() {
+    let scene = Scene::from_file(repo().join("assets/scenes/narrow_face.yaml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let source = scene.bin("source").expect("the source bin");
+    assert_eq!(source.floor_thickness, source.wall_thickness);
+    let tray = scene.bin("staging").expect("the staging station");
+    assert!((tray.floor_thickness - 0.14).abs() < 1e-12);
+    let (floor, half) = tray.boxes()[0];
+    // The stand's bottom is on the table, its top is the tray's floor.
+    assert!((floor.translation.vector.z - half.z).abs() < 1e-12);
+    assert!((floor.translation.vector.z + half.z - 0.14).abs() < 1e-12);
+    assert_eq!(
+        scene.camera_for_bin("staging").map(|c| c.name.as_str()),
+        Some("staging_camera")
+    );
+    // No corner of the station lies inside another bin.
+    let h = tray.inner_size / 2.0 + nalgebra::Vector3::repeat(tray.wall_thickness);
+    for bin in scene.bins.iter().filter(|b| b.name != "staging") {
+        for (sx, sy) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let corner = tray.base_from_bin * nalgebra::Point3::new(sx * h.x, sy * h.y, -0.1);
+            assert!(
+                !bin.holds(&corner, bin.wall_thickness),
+                "inside {}",
+                bin.name
+            );
+        }
+    }
+}
+
 #[test]
 fn embedded_default_works_from_another_directory() {
     let dir = scratch("embedded_default");

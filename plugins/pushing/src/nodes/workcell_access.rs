@@ -365,6 +365,7 @@ mod tests {
             base_from_bin: Pose::identity(),
             inner_size: Vector3::new(2.0 * synthetic.hx, 2.0 * synthetic.hy, synthetic.wall),
             wall_thickness: 0.005,
+            floor_thickness: 0.005,
             wall_compliance: WallCompliance {
                 stiffness: 3000.0,
                 damping: 30.0,
