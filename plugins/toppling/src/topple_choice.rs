@@ -82,6 +82,26 @@ pub struct ToppleRequest<'a> {
     pub search: TopplingPlaneParams,
     /// The plan's settings (`ε`, arc steps, heights).
     pub params: ToppleParams,
+    /// The bin the object is toppled in: its footprint, before and after the tip, must lie on
+    /// the bin's inner floor. Where the cloud shows nothing (beyond a tray's low lip, the
+    /// patch search sees no obstacle) the object would land off the floor. `None`: anywhere
+    /// the cloud allows.
+    pub floor: Option<&'a Bin>,
+}
+
+/// `true` when the footprint of `geometry` centred on `patch` lies on `bin`'s inner floor.
+fn footprint_on_floor(bin: &Bin, geometry: &ToppleGeometry, patch: &TopplingPlane) -> bool {
+    let along = Vector3::new(geometry.direction.x, geometry.direction.y, 0.0);
+    let across = Vector3::new(-along.y, along.x, 0.0);
+    let (half_length, half_width) = (geometry.footprint_length() / 2.0, geometry.width / 2.0);
+    let half = bin.inner_size / 2.0;
+    [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .into_iter()
+        .all(|(a, b)| {
+            let corner = patch.centre + along * (a * half_length) + across * (b * half_width);
+            let q = bin.base_from_bin.inverse_transform_point(&corner);
+            q.x.abs() <= half.x && q.y.abs() <= half.y
+        })
 }
 
 /// The best topple over `directions` whose motion `executable` accepts (it answers why not).
@@ -145,10 +165,17 @@ pub fn choose_topple(
             );
             match found {
                 Ok(patches) => {
-                    let mut patches = patches.into_iter().map(|mut patch| {
-                        patch.score += TURN_COST * turn.abs();
-                        patch
-                    });
+                    let mut patches = patches
+                        .into_iter()
+                        .filter(|patch| {
+                            request
+                                .floor
+                                .is_none_or(|bin| footprint_on_floor(bin, &geometry, patch))
+                        })
+                        .map(|mut patch| {
+                            patch.score += TURN_COST * turn.abs();
+                            patch
+                        });
                     let best = patches.next();
                     searched.push((k, geometry.direction, best));
                     candidates.extend(best.map(|patch| (geometry, patch, turned)));
@@ -260,6 +287,7 @@ mod tests {
             face: FaceAxis::Z,
             search: TopplingPlaneParams::default(),
             params: ToppleParams::default(),
+            floor: None,
         }
     }
 
@@ -363,6 +391,64 @@ mod tests {
         // within a patch spacing of 6 cm.
         let d = (plan.object_at_plane.translation.vector.xy() - object).norm();
         assert!(d < 0.06 + FARTHER_PATCH_SPACING + 0.02, "{d}");
+    }
+
+    /// Whether the object, at the plane and once tipped (it reaches its height past the pivot),
+    /// lies on the inner floor of `bin`.
+    fn on_floor(bin: &Bin, model: &CuboidModel, plan: &TopplePlan) -> bool {
+        let half = bin.inner_size / 2.0;
+        let inside = |p: Point3<f64>| {
+            let q = bin.base_from_bin.inverse_transform_point(&p);
+            q.x.abs() <= half.x + 1e-6 && q.y.abs() <= half.y + 1e-6
+        };
+        let h = model.half_extents();
+        let corners = (0..8).map(|k| {
+            let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+            plan.object_at_plane * Point3::new(sign(1) * h.x, sign(2) * h.y, sign(4) * h.z)
+        });
+        // The bar stands 60 mm tall on its narrow side: tipped onto its wide face, it reaches
+        // 60 mm past the pivot.
+        let landed = plan.pivot + plan.direction * model.size.y;
+        corners.into_iter().all(inside) && inside(landed)
+    }
+
+    #[test]
+    fn on_a_small_tray_every_motion_keeps_the_object_on_its_floor() {
+        use tightpack_workcell::scene::WallCompliance;
+        let (points, model) = (floor(), soap());
+        // A 14 x 14 cm tray in the middle of the 30 x 30 cm floor seen (beyond its low lip the
+        // cloud shows more floor, as a tray's camera sees the table).
+        let tray = Bin {
+            name: "staging".into(),
+            base_from_bin: Pose::identity(),
+            inner_size: Vector3::new(0.14, 0.14, 0.006),
+            wall_thickness: 0.005,
+            floor_thickness: 0.14,
+            wall_compliance: WallCompliance {
+                stiffness: 3000.0,
+                damping: 30.0,
+                max_deflection: 0.001,
+            },
+        };
+        let directions = [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()];
+        let mut plans = Vec::new();
+        let on_tray = ToppleRequest {
+            floor: Some(&tray),
+            ..request(&points, &model)
+        };
+        let _ = choose_topple(&on_tray, &directions, |plan| {
+            plans.push(plan.clone());
+            Err("refused".into())
+        });
+        assert!(!plans.is_empty());
+        assert!(plans.iter().all(|p| on_floor(&tray, &model, p)));
+        // Without the tray's floor the farther patches leave it.
+        let mut anywhere = Vec::new();
+        let _ = choose_topple(&request(&points, &model), &directions, |plan| {
+            anywhere.push(plan.clone());
+            Err("refused".into())
+        });
+        assert!(anywhere.iter().any(|p| !on_floor(&tray, &model, p)));
     }
 
     #[test]

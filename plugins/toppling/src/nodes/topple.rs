@@ -271,6 +271,7 @@ impl StatefulAction for Topple {
                 epsilon: self.epsilon.get(ctx)?,
                 ..ToppleParams::default()
             },
+            floor: Some(&bin),
         };
         if self.line_check.is_none() {
             // Built once: the robot model of the scene's URDF among the workcell's bins.
