@@ -17,6 +17,7 @@
 //! pose on 1 mm rings (a band narrower than one step |u|), keeping at least the walk's margin.
 
 use tightpack_workcell::nalgebra::{Point3, Translation3, Vector2, Vector3};
+use tightpack_workcell::scene::Bin;
 use tightpack_workcell::{CuboidModel, Pose};
 
 use crate::{PrePushSearch, PushBox, PushError, raise, search_pre_push};
@@ -160,6 +161,60 @@ pub fn adaptive_push(
         None => walked.map_err(|e| no_clearance_if_free(e, cloud, &raised, model, params)),
     }
 }
+
+/// Keeps an adaptive push's plan only when the object at its pre-push pose lies between the
+/// walls of `bin` (within 1 mm).
+///
+/// Algorithm 2 steps the pre-push pose away from the points its box meets. In the last cell of
+/// a row, with a neighbour on one side and a wall on the other, the steps can carry the box
+/// through the wall's sampled inner face to where nothing is seen: the arm would lower the
+/// object outside the bin and push it into the wall from behind. Such a plan is no pre-push
+/// pose: `no_clearance` when the target's cell is free (the tree's tight push-place, Algorithm
+/// 3), else `no_room`.
+pub fn within_walls(
+    plan: PushPlan,
+    bin: &Bin,
+    cloud: &[Point3<f64>],
+    target: &Pose,
+    model: &CuboidModel,
+    params: &AdaptivePushParams,
+) -> Result<PushPlan, PushError> {
+    let half = bin.inner_size / 2.0;
+    let h = model.half_extents();
+    let inside = [-1.0, 1.0].iter().all(|&a| {
+        [-1.0, 1.0].iter().all(|&b| {
+            [-1.0, 1.0].iter().all(|&c| {
+                let corner = plan.pre_push * Point3::new(a * h.x, b * h.y, c * h.z);
+                let q = bin.base_from_bin.inverse_transform_point(&corner);
+                q.x.abs() <= half.x + WALL_TOLERANCE && q.y.abs() <= half.y + WALL_TOLERANCE
+            })
+        })
+    });
+    if inside {
+        return Ok(plan);
+    }
+    let outside = PushError::NoRoom {
+        colliding: PushBox::new(
+            model,
+            &plan.pre_push,
+            0.0,
+            params.floor_tolerance,
+            params.clear_above,
+        )
+        .intersect(cloud)
+        .len(),
+    };
+    Err(no_clearance_if_free(
+        outside,
+        cloud,
+        &raise(target, params.h),
+        model,
+        params,
+    ))
+}
+
+/// How far past a wall's inner face [`within_walls`] lets the object reach, metres.
+const WALL_TOLERANCE: f64 = 0.001;
 
 /// How far points may reach into the target's footprint, metres, and the cell still count as
 /// free: the fine correction's τ (PAPER.md, Algorithm 4), within which the pipeline takes a
@@ -579,6 +634,60 @@ mod tests {
         assert_eq!(
             err.to_string(),
             "invalid push parameter: the step |u| must be positive"
+        );
+    }
+
+    /// The last cell of a row, a neighbour on one side and the wall on the other: a plan whose
+    /// pre-push pose the walk carried through the wall is no plan. The cell is free, so the
+    /// error is `no_clearance` (the tree's tight push-place); a pre-push pose between the walls
+    /// is kept as it was.
+    #[test]
+    fn a_pre_push_pose_beyond_a_wall_is_no_clearance() {
+        use tightpack_workcell::scene::WallCompliance;
+        let model = soap();
+        let synthetic = SyntheticBin {
+            hx: 0.15,
+            hy: 0.1,
+            wall: 0.06,
+            objects: vec![Pose::translation(0.0, 0.0, 0.015)],
+        };
+        let bin = Bin {
+            name: "target".into(),
+            base_from_bin: Pose::identity(),
+            inner_size: Vector3::new(0.3, 0.2, 0.06),
+            wall_thickness: 0.005,
+            floor_thickness: 0.005,
+            wall_compliance: WallCompliance {
+                stiffness: 3000.0,
+                damping: 30.0,
+                max_deflection: 0.01,
+            },
+        };
+        let cloud = synthetic.cloud(&model);
+        let params = AdaptivePushParams::default();
+        // The last cell against the +x wall, its neighbour at the bin's centre.
+        let target = Pose::translation(0.15 - 0.046, 0.0, 0.015);
+        let plan_from = |x: f64| {
+            let pre_push = Pose::translation(x, 0.0, 0.015 + params.h);
+            let push_end = raise(&target, params.h);
+            PushPlan {
+                pre_push,
+                push: push_end.translation.vector - pre_push.translation.vector,
+                push_end,
+                epsilon: params.epsilon,
+                iterations: 3,
+            }
+        };
+        let through = within_walls(plan_from(0.2), &bin, &cloud, &target, &model, &params);
+        assert!(
+            matches!(through, Err(PushError::NoClearance { .. })),
+            "{through:?}"
+        );
+        // 1 mm short of the wall's face: kept.
+        let inside = plan_from(0.15 - 0.045 - 0.001);
+        assert_eq!(
+            within_walls(inside, &bin, &cloud, &target, &model, &params),
+            Ok(inside)
         );
     }
 }

@@ -25,7 +25,9 @@ mod push_steps;
 mod synthetic_bin;
 mod tight_push_place;
 
-pub use adaptive_push::{AdaptivePushParams, CELL_INTRUSION, PushPlan, adaptive_push, push_vector};
+pub use adaptive_push::{
+    AdaptivePushParams, CELL_INTRUSION, PushPlan, adaptive_push, push_vector, within_walls,
+};
 pub use constant_push::constant_push;
 pub use pre_push_search::{PrePushSearch, search_pre_push};
 pub use push_box::{PushBox, raise, vertical_axis, vertical_extent};

@@ -11,7 +11,7 @@ use super::workcell_access::{
     HeldPlacement, HeldPlacementPorts, bin_cloud, cloud_type, count, fail, held_placement,
     object_type, optional, pose_type, push_obstacles, push_reason, tick_push, workcell,
 };
-use crate::{AdaptivePushParams, PushMotion, PushSpeeds, adaptive_push, push_steps};
+use crate::{AdaptivePushParams, PushMotion, PushSpeeds, adaptive_push, push_steps, within_walls};
 
 /// Places the held object by an adaptive push (Algorithm 2): a pre-push pose free of the
 /// target bin's cloud by `epsilon`, a guarded descent to it, the push along `d` to the target
@@ -185,7 +185,9 @@ impl StatefulAction for AdaptivePush {
             ..AdaptivePushParams::default()
         };
         count(workcell, |c| c.pushes += 1);
-        let plan = match adaptive_push(&cloud, &target, &model, &params) {
+        let plan = match adaptive_push(&cloud, &target, &model, &params)
+            .and_then(|plan| within_walls(plan, &bin, &cloud, &target, &model, &params))
+        {
             Ok(p) => p,
             Err(e) => return fail(ctx, &self.reason, &self.detail, push_reason(&e), e),
         };
