@@ -74,11 +74,17 @@ impl NoisyOracle {
             };
             let pose = object.base_from_object;
             let centre = Point3::from(pose.translation.vector);
-            if !bin.contains(&centre, 0.01) {
-                continue;
-            }
             let up = model.up_face(&pose);
             let h = model.half_extents();
+            // In the bin: between its walls, the centre no higher than the rim, or, on a tray
+            // whose lip is lower than the object, than the object's half height as it rests
+            // (an object held above the bin is not in it).
+            let above_floor = bin.base_from_bin.inverse_transform_point(&centre).z;
+            if !bin.holds(&centre, 0.01)
+                || above_floor > bin.inner_size.z.max(h[up.axis.index()]) + 0.01
+            {
+                continue;
+            }
             let top = pose * Point3::from(up.normal() * h[up.axis.index()]);
             let covered = truth.iter().any(|other| {
                 if other.index == object.index {
@@ -178,5 +184,44 @@ mod tests {
                 "{q}"
             );
         }
+    }
+
+    /// A tray's 6 mm lip is lower than a bar standing on it: the bar is in the tray; the same
+    /// bar held 5 cm above it is not.
+    #[test]
+    fn a_bar_standing_on_a_low_tray_is_in_it_and_one_held_above_is_not() {
+        let scene = Scene::from_file(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../assets/scenes/narrow_face.yaml"),
+        )
+        .expect("the narrow-face scene");
+        let model = scene.model("soap").cloned().expect("the soap bar");
+        let tray = scene.bin("staging").expect("the staging station");
+        // Standing on its narrow face: model y up, 60 mm tall.
+        let standing = tray.base_from_bin
+            * Pose::from_parts(
+                tightpack_workcell::nalgebra::Translation3::new(0.0, 0.0, model.size.y / 2.0),
+                tightpack_workcell::nalgebra::UnitQuaternion::from_axis_angle(
+                    &tightpack_workcell::nalgebra::Vector3::x_axis(),
+                    std::f64::consts::FRAC_PI_2,
+                ),
+            );
+        let seen = |pose: Pose| {
+            let objects = [TrueObject {
+                index: 0,
+                model: "soap".into(),
+                base_from_object: pose,
+            }];
+            NoisyOracle::new(PerceptionNoise::NONE)
+                .estimates(
+                    &objects,
+                    std::slice::from_ref(&model),
+                    tray,
+                    &mut ChaCha8Rng::seed_from_u64(1),
+                )
+                .len()
+        };
+        assert_eq!(seen(standing), 1);
+        assert_eq!(seen(Pose::translation(0.0, 0.0, 0.05) * standing), 0);
     }
 }
