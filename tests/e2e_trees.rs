@@ -224,9 +224,10 @@ fn the_no_clearance_demo_packs_the_bin_with_tight_push_place() {
     assert!(tight >= 3, "tight push-place placed {tight} objects");
 }
 
-/// The narrow-face demonstration: four bars standing on their 90 x 30 mm side. Seed 1 packs
-/// today (seeds 0-4: 3, 4, 3, 2, 1 of 4; a bar lying flat needs a tip the arm cannot make in
-/// the source bin). Two red edges carry it: the grasp check says it cannot tell rather than
+/// The narrow-face demonstration: four bars standing on their 90 x 30 mm side (seeds 0-4:
+/// 4, 4, 4, 3, 4 of 4; a bar lying flat needs a tip the arm cannot make in the source bin,
+/// and the tree makes it on the staging station, see the next test). On seed 1 two red edges
+/// carry it: the grasp check says it cannot tell rather than
 /// read a bar held by its narrow side, seen end-on, as held by its end (which toppled it off
 /// the right face), and once three bars stand their touching tops merge into one segment that
 /// sensing drops, so the next target comes from the bin's cloud alone (the trace shows it).
@@ -241,8 +242,21 @@ fn the_narrow_face_demo_packs_its_four_bars_standing() {
     );
 }
 
+/// The narrow-face demo's staging station: on seed 0 the arm can execute no topple of the
+/// last bar lying flat in the middle of the source bin (the tilted wrist meets a wall, its
+/// elbow limit or the end of its reach), so the bar is toppled on the station's tray, picked
+/// from there standing on its narrow face and placed: all four targets within ε. Before the
+/// station the tree returned that bar to the pile until the attempts ran out (3 of 4).
 #[test]
-#[ignore = "known failing (issue 7 open): on seed 0 narrow face places 3 of 4 (tipping a bar onto its narrow face tilts the tool 83°, a motion the arm cannot execute in the source bin); heterogeneous, no clearance and toothpaste pack seed 0 (each demo has its own test on a seed that packs: multi-layer 0, toothpaste 0, heterogeneous 0, no clearance 0, narrow face 1); run with `cargo test --test e2e_trees -- --ignored`"]
+fn a_bar_the_arm_cannot_topple_in_the_bin_is_toppled_on_the_staging_station() {
+    let r = packed_demo("narrow_face", 0);
+    assert_eq!(r.metrics.targets, 4, "{r}");
+    assert!(successes_after_start(&r, "/topple_on_station[") >= 1, "{r}");
+    assert!(successes_after_start(&r, "/sense_station[") >= 1, "{r}");
+}
+
+/// Every demo packs on the default seed 0 (multi-layer has its own test above).
+#[test]
 fn every_other_demo_succeeds() {
     for (tree, scene) in [
         (

@@ -2,6 +2,14 @@
 # bars must stand on their 90 x 30 mm side in a row: few bars in a random pile show that face up,
 # so most need toppling onto it.
 #
+# A bar lying flat must tip by 63 degrees before it falls onto that side, and the cup, rigid on
+# the bar, turns with it: between this bin's 12 cm walls the tilted wrist meets a wall, its
+# elbow limit or the end of its reach wherever the bar lies (docs/EVALUATION.md). So the cell
+# has a staging station, as regrasp cells do: a shallow tray on a solid stand between the
+# bins, 14 cm above the table, with a camera of its own. A bar the arm cannot topple in the
+# source bin is toppled there, free of walls, and picked again from there
+# (trees/demos/narrow_face.yaml).
+#
 # Everything not commented here is as in default.yaml (robot, suction cup, light, physics; bins
 # 55 cm from the base, cameras beyond each bin, 0.6 m above the table, looking at its centre).
 name: narrow_face
@@ -43,6 +51,17 @@ bins:
     wall_thickness: 5 mm
     wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 10 mm}
 
+  - name: staging
+    # The staging station: a 14 x 14 cm tray with a 6 mm lip on a solid stand (its floor
+    # reaches down to the table), in front of the robot between the two bins. Its floor is 14 cm
+    # above the table, above the bins' 12 cm walls, so that the wrist, tilted 80 degrees by a
+    # topple onto the narrow face, passes over them.
+    pose: {position: [0.64, 0.0, 0.14]}
+    inner_size: [0.14, 0.14, 0.006]
+    wall_thickness: 5 mm
+    floor_thickness: 140 mm
+    wall_compliance: {stiffness: 3000 N/m, damping: 30 N*s/m, max_deflection: 1 mm}
+
 source_bin: source
 
 objects:
@@ -65,6 +84,11 @@ cameras:
     model: ../cameras/sr300.yaml
     bin: target
     pose: {position: [0.6062, 0.35, 0.6], look_at: [0.4763, 0.275, 0.005], up: [0.866, 0.5, 0]}
+  - name: staging_camera
+    model: ../cameras/sr300.yaml
+    bin: staging
+    # Beyond the station and above it, as the bins' cameras are beyond their bins.
+    pose: {position: [0.84, 0.0, 0.6], look_at: [0.64, 0.0, 0.14], up: [1, 0, 0]}
 
 light:
   position: [0.5, 0.0, 1.5]

@@ -9,22 +9,25 @@ trees:
   ToppleChosen:
     Sequence:
       children:
-        - Fallback:
-            children:
-              - Sequence:
-                  children:
-                    - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
-                    - Pick:
-                        pick_point: "{pick_point}"
-                        object: "{object}"
-                        object_from_tool: "{object_from_tool}"
-                        reason: "{reason}"
-                        detail: "{detail}"
-              # red edge "pick failed": Sensing passes this object over next time.
-              - ForceFailure:
-                  child:
-                    ExcludeObject: { object: "{object}", excluded: "{excluded}" }
+        - SubTree: { tree: PickToTopple, _autoremap: true }
         - SubTree: { tree: TopplePicked, _autoremap: true }
+  # The chosen object picked by its up face, to be tipped.
+  PickToTopple:
+    Fallback:
+      children:
+        - Sequence:
+            children:
+              - ComputePickPoint: { object: "{object}", objects: "{objects}", pick_point: "{pick_point}", reason: "{reason}" }
+              - Pick:
+                  pick_point: "{pick_point}"
+                  object: "{object}"
+                  object_from_tool: "{object_from_tool}"
+                  reason: "{reason}"
+                  detail: "{detail}"
+        # red edge "pick failed": Sensing passes this object over next time.
+        - ForceFailure:
+            child:
+              ExcludeObject: { object: "{object}", excluded: "{excluded}" }
   # The object just picked for toppling: its pose on the cup is the one it was picked by
   # (`object_from_tool` from Pick). Fails once it tipped the object (back to Sensing); succeeds
   # with the object still on the cup when it needed no topple: it showed the target face,
