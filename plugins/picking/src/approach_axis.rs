@@ -10,8 +10,8 @@
 //! try, the normal first, and the tool's tube
 //! ([`tightpack_workcell::robot::ToolTube::is_clear_of`]) tells whether the tube meets a wall.
 
-use tightpack_workcell::nalgebra::{Rotation3, Unit, Vector3};
-use tightpack_workcell::{CuboidModel, FaceAxis, PickPoint, Pose};
+use tightpack_workcell::nalgebra::{Point3, Rotation3, Unit, Vector3};
+use tightpack_workcell::{CuboidModel, Face, FaceAxis, PickPoint, Pose};
 
 use crate::{PickMotion, PickParams};
 
@@ -64,6 +64,19 @@ pub fn workable_pick_motion(
     room_along: impl Fn(&Vector3<f64>) -> f64,
     workable: impl Fn(&PickMotion) -> bool,
 ) -> PickMotion {
+    first_workable_pick_motion(pick, yaw, params, max_tilt, room_along, workable)
+        .unwrap_or_else(|| PickMotion::new(pick, yaw, params))
+}
+
+/// [`workable_pick_motion`] without the square fallback: `None` when no motion is workable.
+pub fn first_workable_pick_motion(
+    pick: &PickPoint,
+    yaw: f64,
+    params: &PickParams,
+    max_tilt: f64,
+    room_along: impl Fn(&Vector3<f64>) -> f64,
+    workable: impl Fn(&PickMotion) -> bool,
+) -> Option<PickMotion> {
     let n = pick.normal.try_normalize(1e-12).unwrap_or(Vector3::z());
     let axes = approach_axes(&n, max_tilt);
     let shifted = |axis: &Vector3<f64>| {
@@ -81,7 +94,40 @@ pub fn workable_pick_motion(
         .chain(moved)
         .map(|(axis, point)| PickMotion::along_axis(&point, &axis, yaw, params))
         .find(|m| workable(m))
-        .unwrap_or_else(|| PickMotion::new(pick, yaw, params))
+}
+
+/// The faces of `model` at `base_from_object` other than `picked` that a tilted cup could
+/// take instead, as pick points at their centres: those whose outward normal is at most
+/// `max_tilt` from the vertical, nearest the vertical first. A bar standing on its end and
+/// leaning on the wall nearest the robot shows its end up, and the pose above that face is
+/// out of the arm's reach; its large face, tilted 58° towards the bin's centre, is not.
+pub fn side_face_pick_points(
+    model: &CuboidModel,
+    base_from_object: &Pose,
+    picked: Face,
+    max_tilt: f64,
+) -> Vec<PickPoint> {
+    let half = model.half_extents();
+    let mut points: Vec<PickPoint> = Face::ALL
+        .into_iter()
+        .filter(|f| *f != picked)
+        .filter_map(|face| {
+            let normal = base_from_object.rotation * face.normal();
+            if normal.z < max_tilt.cos() {
+                return None;
+            }
+            let centre = face.normal() * half[face.axis.index()];
+            let (a, b) = model.face_dims(face.axis);
+            Some(PickPoint {
+                position: base_from_object * Point3::from(centre),
+                normal,
+                flat_radius: a.min(b) / 2.0,
+                score: normal.z,
+            })
+        })
+        .collect();
+    points.sort_by(|a, b| b.score.total_cmp(&a.score));
+    points
 }
 
 /// How far the cup's lip may move from `pick` along `direction` (a unit vector in the face's
@@ -128,7 +174,7 @@ pub fn lip_room_along(
 mod tests {
     use super::*;
     use crate::tool_rotation_facing;
-    use tightpack_workcell::nalgebra::{Isometry3, Point3, Translation3};
+    use tightpack_workcell::nalgebra::{Isometry3, Translation3, UnitQuaternion};
     use tightpack_workcell::robot::{Obstacle, RobotModel, ToolTube};
 
     #[test]
@@ -147,6 +193,44 @@ mod tests {
         let from_vertical = |a: &Vector3<f64>| a.z.acos();
         assert!((from_vertical(&axes[1]) - (from_vertical(&n) - tilt / 2.0)).abs() < 1e-9);
         assert!(approach_axes(&n, 0.0).len() == 1);
+    }
+
+    /// V1 seed 3's last bar: standing on its end (model x up, tilted 32° towards the robot),
+    /// leaning on the wall nearest the robot. The faces a tilted cup could take instead of the
+    /// end: only the large face looking away from the robot (58° from level) is within 60°;
+    /// its pick point is that face's centre, its flat radius half the face's short side.
+    #[test]
+    fn a_bar_leaning_on_its_end_offers_its_large_face_tilted_58_degrees() {
+        let model = CuboidModel {
+            name: "soap".into(),
+            size: Vector3::new(0.09, 0.06, 0.03),
+            mass: 0.106,
+            friction: 0.5,
+            colour: [0, 0, 0],
+            stable_faces: vec![FaceAxis::Z, FaceAxis::Y],
+        };
+        // About the model y axis (horizontal), 32° from standing upright: x leans towards -x.
+        let lean = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -32f64.to_radians());
+        let upright = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -90f64.to_radians());
+        let pose = Pose::from_parts(Translation3::new(0.4, 0.0, 0.05), lean * upright);
+        let end = model.up_face(&pose);
+        assert_eq!(end.axis, FaceAxis::X);
+        let sides = side_face_pick_points(&model, &pose, end, 60f64.to_radians());
+        let [side] = sides.as_slice() else {
+            panic!("one face within 60°, got {}", sides.len());
+        };
+        assert!(
+            (side.normal.z.acos().to_degrees() - 58.0).abs() < 1e-9,
+            "{}",
+            side.normal
+        );
+        // It looks away from the robot (+x), and its centre is 15 mm from the bar's.
+        assert!(side.normal.x > 0.8);
+        let centre = Point3::from(pose.translation.vector);
+        assert!(((side.position - centre).norm() - 0.015).abs() < 1e-12);
+        assert!((side.flat_radius - 0.03).abs() < 1e-12);
+        // Within 30° no face is.
+        assert!(side_face_pick_points(&model, &pose, end, 30f64.to_radians()).is_empty());
     }
 
     fn iiwa() -> RobotModel {

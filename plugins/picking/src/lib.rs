@@ -30,7 +30,10 @@ mod release_pose;
 mod test_models;
 mod transit_planner;
 
-pub use approach_axis::{approach_axes, lip_room_along, workable_pick_motion};
+pub use approach_axis::{
+    approach_axes, first_workable_pick_motion, lip_room_along, side_face_pick_points,
+    workable_pick_motion,
+};
 pub use drop_above::drop_above_pose;
 pub use graspable_point::{GraspableParams, locally_graspable_point};
 pub use pick_motion::{PickMotion, PickParams, tool_rotation_facing};

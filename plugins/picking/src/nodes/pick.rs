@@ -8,17 +8,51 @@ use tightpack_bt::{
 };
 use tightpack_workcell::motion_sequence::MotionSequence;
 use tightpack_workcell::nalgebra::Vector3;
-use tightpack_workcell::robot::ToolTube;
-use tightpack_workcell::{ObjectEstimate, PickPoint, Pose};
+use tightpack_workcell::robot::{ArmLineCheck, IkOptions, IkTarget, ToolTube, WorkcellObstacles};
+use tightpack_workcell::{Face, ObjectEstimate, PickPoint, Pose};
 
 use super::workcell_access::{
     arm_joints, count, model, object_type, object_yaw, optional, pick_point_type, pose_type,
     robot_model, tool_pose, workcell, yaw_of,
 };
 use crate::{
-    PickParams, StepSpeeds, TransitPlanner, lip_room_along, over_pick_pose, planned_pick_steps,
-    workable_pick_motion,
+    PickMotion, PickParams, StepSpeeds, TransitPlanner, first_workable_pick_motion, lip_room_along,
+    over_pick_pose, planned_pick_steps, side_face_pick_points,
 };
+
+/// Whether the arm reaches the pose above the pick and runs the approach, the descent and
+/// the lift of `motion` from there clear of the workcell's bins.
+fn whole_pick_is_clear(
+    check: &ArmLineCheck,
+    joints: &[f64],
+    motion: &PickMotion,
+    above: &Pose,
+) -> bool {
+    let ik = IkOptions {
+        preferred_posture: Some(joints.to_vec()),
+        ..IkOptions::default()
+    };
+    check
+        .robot()
+        .solve_ik(&IkTarget::Pose(*above), joints, &ik)
+        .is_ok_and(|s| {
+            check
+                .line_through(
+                    &s.joints,
+                    &[motion.approach, motion.descend_to, motion.lift],
+                )
+                .is_ok()
+        })
+}
+
+/// The face of a box at `base_from_object` whose outward normal is nearest `normal`.
+fn face_nearest(base_from_object: &Pose, normal: &Vector3<f64>) -> Face {
+    let local = base_from_object.rotation.inverse() * normal;
+    Face::ALL
+        .into_iter()
+        .max_by(|a, b| a.normal().dot(&local).total_cmp(&b.normal().dot(&local)))
+        .unwrap_or(Face::ALL[4])
+}
 
 /// The largest cup tilt from a face's normal, as a fraction of the seal's angle tolerance: the
 /// lip lands on one edge first and must still seal when pressed on.
@@ -58,11 +92,13 @@ pub struct Pick {
     lift_height: Input<f64>,
     contact_force: Input<f64>,
     max_tilt_deg: Input<f64>,
+    side_faces_deg: Input<f64>,
     object_from_tool: Output<Pose>,
     reason: Output<String>,
     detail: Output<String>,
-    /// The transit planner and the tool's tube, both from the scene's robot model, read once.
-    planner: Option<(TransitPlanner, Option<ToolTube>)>,
+    /// The transit planner, the tool's tube and the arm's line check, from the scene's robot
+    /// model, read once.
+    planner: Option<(TransitPlanner, Option<ToolTube>, ArmLineCheck)>,
     run: Option<(MotionSequence, Option<ObjectEstimate>)>,
 }
 
@@ -94,6 +130,11 @@ impl NodeSpec for Pick {
                 .description(
                     "largest tilt of the cup from the face normal where square fails, deg",
                 ),
+            Port::input::<f64>("side_faces_deg")
+                .default_value("0")
+                .description(
+                    "where the arm can take the pick point by no motion, the other faces of `object` tilted at most this far from level are tried, nearest level first (0: none; beyond the paper's top-down picks), deg",
+                ),
             Port::new("object_from_tool", PortDirection::Out, pose_type())
                 .optional()
                 .description("the held object's offset under the cup"),
@@ -110,6 +151,7 @@ impl NodeSpec for Pick {
             lift_height: ports.input("lift_height")?,
             contact_force: ports.input("contact_force")?,
             max_tilt_deg: ports.input("max_tilt_deg")?,
+            side_faces_deg: ports.input("side_faces_deg")?,
             object_from_tool: ports.output("object_from_tool")?,
             reason: ports.output("reason")?,
             detail: ports.output("detail")?,
@@ -146,12 +188,13 @@ impl StatefulAction for Pick {
         };
         if self.planner.is_none() {
             // Read once: the robot model of the scene's URDF.
-            let robot = robot_model(workcell)?;
+            let robot = Arc::new(robot_model(workcell)?);
             let tube = ToolTube::of_robot(&robot);
-            let planner = TransitPlanner::new(Arc::new(robot), &workcell.scene);
-            self.planner = Some((planner, tube));
+            let planner = TransitPlanner::new(robot.clone(), &workcell.scene);
+            let check = ArmLineCheck::new(robot, WorkcellObstacles::of_scene(&workcell.scene));
+            self.planner = Some((planner, tube, check));
         }
-        let Some((planner, tube)) = self.planner.as_ref() else {
+        let Some((planner, tube, check)) = self.planner.as_ref() else {
             return Ok(Status::Failure);
         };
         let rim = workcell
@@ -176,10 +219,45 @@ impl StatefulAction for Pick {
                 lip_room_along(&pick, m, pose, cup_radius, d).max(seen_room)
             })
         };
-        let motion = workable_pick_motion(&pick, yaw, &params, max_tilt, room_along, |m| {
+        let workable = |m: &PickMotion| {
             tube.is_none_or(|t| t.is_clear_of(&m.contact, planner.obstacles()))
                 && planner.reaches(&joints, &over_pick_pose(m, clear_height))
-        });
+        };
+        let side_faces = self.side_faces_deg.get(ctx)?.to_radians();
+        let motion =
+            first_workable_pick_motion(&pick, yaw, &params, max_tilt, room_along, workable)
+                .or_else(|| {
+                    // Out of reach at the point: another face of the estimate, tilted at most
+                    // `side_faces` (a bar on its end leaning on the wall nearest the robot).
+                    let (m, pose) = face_model.as_ref().filter(|_| side_faces > 0.0)?;
+                    let picked = face_nearest(pose, &pick.normal);
+                    // With the tool tilted far, the wrist swings low beside the bin: the whole
+                    // motion from above the pick to the lift must clear the walls too.
+                    let clear_all_along = |m: &PickMotion| {
+                        workable(m)
+                            && whole_pick_is_clear(
+                                check,
+                                &joints,
+                                m,
+                                &over_pick_pose(m, clear_height),
+                            )
+                    };
+                    side_face_pick_points(m, pose, picked, side_faces)
+                        .into_iter()
+                        .find_map(|side| {
+                            let room =
+                                |d: &Vector3<f64>| lip_room_along(&side, m, pose, cup_radius, d);
+                            first_workable_pick_motion(
+                                &side,
+                                yaw,
+                                &params,
+                                max_tilt,
+                                room,
+                                clear_all_along,
+                            )
+                        })
+                })
+                .unwrap_or_else(|| PickMotion::new(&pick, yaw, &params));
         count(workcell, |c| c.picks += 1);
         let steps = planned_pick_steps(planner, &motion, clear_height, &speeds);
         self.run = Some((MotionSequence::new(steps), object));
