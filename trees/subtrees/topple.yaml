@@ -11,7 +11,11 @@ trees:
       children:
         - SubTree: { tree: PickToTopple, _autoremap: true }
         - SubTree: { tree: TopplePicked, _autoremap: true }
-  # The chosen object picked by its up face, to be tipped.
+  # The chosen object picked by its up face, to be tipped. Where the arm cannot take the up
+  # face (a bar on its end leaning on the wall nearest the robot), `Pick` takes another face
+  # tilted at most 60°, the tool tilted (beyond the paper's top-down picks): `Topple` cannot
+  # tip from that hold (`side_hold`), and TopplePicked lets the object go over the pile, where
+  # it falls flat, to be picked from above next time.
   PickToTopple:
     Fallback:
       children:
@@ -21,6 +25,7 @@ trees:
               - Pick:
                   pick_point: "{pick_point}"
                   object: "{object}"
+                  side_faces_deg: 60
                   object_from_tool: "{object_from_tool}"
                   reason: "{reason}"
                   detail: "{detail}"

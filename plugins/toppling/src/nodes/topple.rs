@@ -8,9 +8,9 @@ use tightpack_bt::{
 
 use tightpack_workcell::hardware::Workcell;
 use tightpack_workcell::motion_sequence::MotionSequence;
-use tightpack_workcell::nalgebra::Point3;
+use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::robot::{ArmLineCheck, RobotModel, ToolTube, WorkcellObstacles};
-use tightpack_workcell::{FaceAxis, ObjectEstimate, PointCloud, Pose};
+use tightpack_workcell::{Face, FaceAxis, ObjectEstimate, PointCloud, Pose};
 
 use crate::{
     ToppleError, ToppleParams, ToppleRequest, ToppleSpeeds, TopplingPlaneParams, choose_topple,
@@ -26,7 +26,8 @@ use crate::{
 ///   `tipped` true; or it already showed `face` (nothing to do, it stays on the cup), `tipped`
 ///   false. Counted as a topple whenever one is needed (also when it is then refused).
 /// - **Failure**: `reason` is `no_support_plane`, `no_free_patch`, `invalid_model`, `no_cloud`,
-///   `rejected`, `lost_object`, `still_attached` or `hardware`.
+///   `rejected`, `side_hold` (held by a side face with the tool tilted), `lost_object`,
+///   `still_attached` or `hardware`.
 /// - **Running**: while the arm moves.
 ///
 /// # Halting
@@ -73,6 +74,20 @@ fn optional<T: Clone + Send + Sync + 'static>(
     } else {
         Ok(None)
     }
+}
+
+/// The face of the held object whose outward normal points most nearly against the tool's z
+/// axis (the cup's axis, into the object), for the object at `object_from_tool` under the tool.
+fn face_under_cup(object_from_tool: &Pose) -> Face {
+    let into_object = object_from_tool.rotation * Vector3::z();
+    Face::ALL
+        .into_iter()
+        .min_by(|a, b| {
+            a.normal()
+                .dot(&into_object)
+                .total_cmp(&b.normal().dot(&into_object))
+        })
+        .unwrap_or(Face::ALL[4])
 }
 
 fn topple_reason(error: &ToppleError) -> &'static str {
@@ -226,6 +241,22 @@ impl StatefulAction for Topple {
             (None, Some(offset)) => tool * offset.inverse(),
             (None, None) => return Err(NodeError::new("set `held_object` or `object_from_tool`")),
         };
+        // The face under the cup is the up face after a top-down pick. After a pick by a side
+        // face (`Pick`'s `side_faces_deg`, the tool tilted) it is another, and the arc of
+        // Algorithm 1 does not start from such a hold; the tree lets the object go over the
+        // pile, where it falls flat. (Placing it from that hold missed ε: the bar turns on the
+        // tilted cup as it comes off the wall, and Pick's offset no longer holds.)
+        let under_cup = face_under_cup(&(held.inverse() * tool));
+        if under_cup != model.up_face(&held) {
+            return self.fail(
+                ctx,
+                "side_hold",
+                format!(
+                    "the object is held by its {} face with the tool tilted, not by its up face: it cannot be tipped from this hold",
+                    under_cup.name()
+                ),
+            );
+        }
         // Algorithm 1, line 2: nothing to do when the face already points up.
         if !needs_topple(&model, &held, face) {
             return Ok(Status::Success);
@@ -334,5 +365,26 @@ impl StatefulAction for Topple {
         if let Some(sequence) = self.sequence.as_mut() {
             sequence.halt_in(ctx);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion};
+
+    /// The cup on a face: the tool's z axis points into the object through that face.
+    #[test]
+    fn the_face_under_the_cup_is_the_one_the_tool_points_into() {
+        // A top-down pick of the +z face: the tool 15 mm above the centre, z down.
+        let flip = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let top_down = Pose::from_parts(Translation3::new(0.0, 0.0, 0.015), flip);
+        assert_eq!(face_under_cup(&top_down).name(), "+z");
+        // The cup on the -x face: the tool's z along +x of the object.
+        let side = Pose::from_parts(
+            Translation3::new(-0.045, 0.0, 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        assert_eq!(face_under_cup(&side).name(), "-x");
     }
 }
