@@ -73,9 +73,8 @@ fn successes_after_start(r: &EpisodeResult, node: &str) -> usize {
 
 /// V1 with sensed perception packs the default bin: all 9 targets within ε (Eq. 1), a tight
 /// grid (volumetric error under 1 %, every object within 5 mm ADI). Seeds 0, 4 and 7 are
-/// three of the seeds 0-9 that pack today (5 of 10 with seeds 1 and 6; `docs/EVALUATION.md` has the
-/// rate and why the others stop at 7-8 objects), so a regression in any stage of the pipeline
-/// fails here.
+/// three of the seeds 0-9 that pack today (9 of 10; `docs/EVALUATION.md` has the rate and why
+/// seed 9 stops at 8 objects), so a regression in any stage of the pipeline fails here.
 #[test]
 fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     for seed in [0, 4, 7] {
@@ -90,9 +89,22 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
     }
 }
 
-/// The goal: V1 packs every pile, not some. Seeds 2, 3 and 9 stop at 8 objects today.
+/// A bar standing on its end and leaning on the source bin's wall nearest the robot (V1
+/// seed 3's last bar): the pose above its end face is out of the arm's reach (IK 119 mm off),
+/// so `PickToTopple`'s `Pick` takes its large face, tilted 58° towards the bin's centre, with
+/// the tool tilted; `Topple` cannot tip from that hold (`side_hold`), the bar is let go of over
+/// the pile, falls flat and is picked and placed from above. Before, every pick of it failed
+/// and the episode ended 8 of 9.
 #[test]
-#[ignore = "known failing (issue 7 open): V1 packs 7 of seeds 0-9 with sensed perception (2, 3, 9 stop at 8 of 9); run with `cargo test --test e2e_trees -- --ignored`"]
+fn a_bar_leaning_on_the_near_wall_is_picked_by_its_large_face_and_let_fall_flat() {
+    let r = run(&options("trees/v1_full.yaml", None, 3));
+    assert_eq!(r.status, "success", "{r}");
+    assert_eq!((r.metrics.targets, r.metrics.placed), (9, 9), "{r}");
+}
+
+/// The goal: V1 packs every pile, not some. Seed 9 stops at 8 objects today.
+#[test]
+#[ignore = "known failing: V1 packs 9 of seeds 0-9 with sensed perception (seed 9 stops at 8 of 9: a bar flush with a wall); run with `cargo test --test e2e_trees -- --ignored`"]
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
     let failed: Vec<String> = (0..10)
         .map(|seed| (seed, run(&options("trees/v1_full.yaml", None, seed))))
