@@ -55,21 +55,9 @@ pub fn approach_axes(normal: &Vector3<f64>, max_tilt: f64) -> Vec<Vector3<f64>> 
 /// is `workable`, each tilted axis tried first at the pick point, then with the point moved
 /// the way the axis leans as far as `room_along` that direction allows (the lip must stay on
 /// the face), which takes the tube's lower end, where a tilt moves it least, that much further
-/// from a wall. The cup square to the face when none is workable (its failure then says why).
+/// from a wall. `None` when none is workable (`Pick` then tries the cup square to the face,
+/// whose failure says why).
 pub fn workable_pick_motion(
-    pick: &PickPoint,
-    yaw: f64,
-    params: &PickParams,
-    max_tilt: f64,
-    room_along: impl Fn(&Vector3<f64>) -> f64,
-    workable: impl Fn(&PickMotion) -> bool,
-) -> PickMotion {
-    first_workable_pick_motion(pick, yaw, params, max_tilt, room_along, workable)
-        .unwrap_or_else(|| PickMotion::new(pick, yaw, params))
-}
-
-/// [`workable_pick_motion`] without the square fallback: `None` when no motion is workable.
-pub fn first_workable_pick_motion(
     pick: &PickPoint,
     yaw: f64,
     params: &PickParams,
@@ -201,14 +189,7 @@ mod tests {
     /// its pick point is that face's centre, its flat radius half the face's short side.
     #[test]
     fn a_bar_leaning_on_its_end_offers_its_large_face_tilted_58_degrees() {
-        let model = CuboidModel {
-            name: "soap".into(),
-            size: Vector3::new(0.09, 0.06, 0.03),
-            mass: 0.106,
-            friction: 0.5,
-            colour: [0, 0, 0],
-            stable_faces: vec![FaceAxis::Z, FaceAxis::Y],
-        };
+        let model = crate::test_models::soap_bar();
         // About the model y axis (horizontal), 32° from standing upright: x leans towards -x.
         let lean = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -32f64.to_radians());
         let upright = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -90f64.to_radians());
@@ -278,17 +259,17 @@ mod tests {
         }
     }
 
-    /// A square pick that works is kept as it is, and where nothing works the square pick is
-    /// returned (its failure then says why).
+    /// A square pick that works is kept as it is, and where nothing works there is no motion
+    /// (`Pick` then runs the square one, whose failure says why).
     #[test]
     fn the_square_pick_is_kept_when_it_works_or_nothing_does() {
         let pick = pick_on_top(0.015);
         let params = PickParams::default();
         let square = PickMotion::new(&pick, 0.2, &params);
-        for workable in [true, false] {
-            let m = workable_pick_motion(&pick, 0.2, &params, 0.17, |_| 0.003, |_| workable);
-            assert_eq!(m, square, "every motion workable: {workable}");
-        }
+        let m = workable_pick_motion(&pick, 0.2, &params, 0.17, |_| 0.003, |_| true);
+        assert_eq!(m, Some(square));
+        let none = workable_pick_motion(&pick, 0.2, &params, 0.17, |_| 0.003, |_| false);
+        assert_eq!(none, None);
     }
 
     /// Only a cup leaning towards -x and moved that way clears this "wall": every unshifted
@@ -312,7 +293,8 @@ mod tests {
                 let lip = m.contact.translation.vector;
                 axis.x < -0.15 && lip.x < pick.position.x - 0.002
             },
-        );
+        )
+        .expect("a shifted motion clears the wall");
         assert!(
             tried.get() > 1 + 2 * AZIMUTHS,
             "the square and both rings of tilts come first: {} tried",

@@ -31,8 +31,7 @@ mod test_models;
 mod transit_planner;
 
 pub use approach_axis::{
-    approach_axes, first_workable_pick_motion, lip_room_along, side_face_pick_points,
-    workable_pick_motion,
+    approach_axes, lip_room_along, side_face_pick_points, workable_pick_motion,
 };
 pub use drop_above::drop_above_pose;
 pub use graspable_point::{GraspableParams, locally_graspable_point};

@@ -643,7 +643,6 @@ mod tests {
     /// is kept as it was.
     #[test]
     fn a_pre_push_pose_beyond_a_wall_is_no_clearance() {
-        use tightpack_workcell::scene::WallCompliance;
         let model = soap();
         let synthetic = SyntheticBin {
             hx: 0.15,
@@ -651,18 +650,7 @@ mod tests {
             wall: 0.06,
             objects: vec![Pose::translation(0.0, 0.0, 0.015)],
         };
-        let bin = Bin {
-            name: "target".into(),
-            base_from_bin: Pose::identity(),
-            inner_size: Vector3::new(0.3, 0.2, 0.06),
-            wall_thickness: 0.005,
-            floor_thickness: 0.005,
-            wall_compliance: WallCompliance {
-                stiffness: 3000.0,
-                damping: 30.0,
-                max_deflection: 0.01,
-            },
-        };
+        let bin = synthetic.bin();
         let cloud = synthetic.cloud(&model);
         let params = AdaptivePushParams::default();
         // The last cell against the +x wall, its neighbour at the bin's centre.

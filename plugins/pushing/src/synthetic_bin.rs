@@ -2,6 +2,7 @@
 //! faces and rims, box tops), sampled on a regular grid. Only built for tests.
 
 use tightpack_workcell::nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use tightpack_workcell::scene::{Bin, WallCompliance};
 use tightpack_workcell::{CuboidModel, FaceAxis, Pose};
 
 pub(crate) const SPACING: f64 = 0.003;
@@ -41,6 +42,18 @@ impl SyntheticBin {
             }
         }
         targets
+    }
+
+    /// The scene's bin for this synthetic one: at the base origin, 5 mm walls and floor,
+    /// walls as compliant as the default scene's target bin.
+    pub fn bin(&self) -> Bin {
+        Bin::new(
+            "target",
+            Pose::identity(),
+            Vector3::new(2.0 * self.hx, 2.0 * self.hy, self.wall),
+            0.005,
+            WallCompliance::new(3000.0, 30.0, 0.01),
+        )
     }
 
     fn in_footprint(&self, model: &CuboidModel, x: f64, y: f64) -> Option<f64> {

@@ -160,18 +160,13 @@ mod tests {
     use tightpack_workcell::scene::WallCompliance;
 
     fn tight_bin(max_deflection: f64) -> Bin {
-        Bin {
-            name: "target".into(),
-            base_from_bin: Pose::identity(),
-            inner_size: Vector3::new(0.27, 0.18, 0.06),
-            wall_thickness: 0.005,
-            floor_thickness: 0.005,
-            wall_compliance: WallCompliance {
-                stiffness: 2000.0,
-                damping: 20.0,
-                max_deflection,
-            },
-        }
+        Bin::new(
+            "target",
+            Pose::identity(),
+            Vector3::new(0.27, 0.18, 0.06),
+            0.005,
+            WallCompliance::new(2000.0, 20.0, max_deflection),
+        )
     }
 
     /// The eight first cells of a bin of exactly the grid's footprint; the two beside the

@@ -299,15 +299,14 @@ mod tests {
     use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion};
 
     fn target_bin() -> Bin {
-        Bin {
-            name: "target".into(),
-            base_from_bin: Pose::translation(0.55, 0.45, 0.02),
+        Bin::new(
+            "target",
+            Pose::translation(0.55, 0.45, 0.02),
             // A 3×3 grid of soaps, 90 × 60 each, with no clearance.
-            inner_size: Vector3::new(0.27, 0.18, 0.08),
-            wall_thickness: 0.01,
-            floor_thickness: 0.01,
-            wall_compliance: crate::test_scene::source_bin().wall_compliance,
-        }
+            Vector3::new(0.27, 0.18, 0.08),
+            0.01,
+            crate::test_scene::source_bin().wall_compliance,
+        )
     }
 
     /// Nine soaps in a tight grid, one of them tilted; a tool over the bin.

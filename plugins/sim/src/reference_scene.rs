@@ -38,18 +38,13 @@ pub fn soap_bar() -> CuboidModel {
 
 /// An open bin of the reference workcell at `(x, y)` on the table.
 pub fn reference_bin(name: &str, x: f64, y: f64, inner_size: Vector3<f64>) -> Bin {
-    Bin {
-        name: name.into(),
-        base_from_bin: pose_from_position_rpy([x, y, 0.005], [0.0, 0.0, 0.0]),
+    Bin::new(
+        name,
+        pose_from_position_rpy([x, y, 0.005], [0.0, 0.0, 0.0]),
         inner_size,
-        wall_thickness: 0.005,
-        floor_thickness: 0.005,
-        wall_compliance: WallCompliance {
-            stiffness: 2000.0,
-            damping: 20.0,
-            max_deflection: 0.008,
-        },
-    }
+        0.005,
+        WallCompliance::new(2000.0, 20.0, 0.008),
+    )
 }
 
 /// An SR300 looking straight down into a bin from `height` above its floor.

@@ -419,16 +419,14 @@ mod tests {
         // A 14 x 14 cm tray in the middle of the 30 x 30 cm floor seen (beyond its low lip the
         // cloud shows more floor, as a tray's camera sees the table).
         let tray = Bin {
-            name: "staging".into(),
-            base_from_bin: Pose::identity(),
-            inner_size: Vector3::new(0.14, 0.14, 0.006),
-            wall_thickness: 0.005,
             floor_thickness: 0.14,
-            wall_compliance: WallCompliance {
-                stiffness: 3000.0,
-                damping: 30.0,
-                max_deflection: 0.001,
-            },
+            ..Bin::new(
+                "staging",
+                Pose::identity(),
+                Vector3::new(0.14, 0.14, 0.006),
+                0.005,
+                WallCompliance::new(3000.0, 30.0, 0.001),
+            )
         };
         let directions = [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()];
         let mut plans = Vec::new();

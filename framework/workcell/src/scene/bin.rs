@@ -28,6 +28,17 @@ pub enum BinWall {
     NegY,
 }
 
+impl WallCompliance {
+    /// A wall of `stiffness` (N/m), `damping` (N·s/m) that gives at most `max_deflection` (m).
+    pub fn new(stiffness: f64, damping: f64, max_deflection: f64) -> WallCompliance {
+        WallCompliance {
+            stiffness,
+            damping,
+            max_deflection,
+        }
+    }
+}
+
 impl BinWall {
     /// The four walls.
     pub const ALL: [BinWall; 4] = [BinWall::PosX, BinWall::NegX, BinWall::PosY, BinWall::NegY];
@@ -65,6 +76,25 @@ pub struct Bin {
 }
 
 impl Bin {
+    /// A bin whose floor is as thick as its walls (as in a scene file without
+    /// `floor_thickness`).
+    pub fn new(
+        name: impl Into<String>,
+        base_from_bin: Pose,
+        inner_size: Vector3<f64>,
+        wall_thickness: f64,
+        wall_compliance: WallCompliance,
+    ) -> Bin {
+        Bin {
+            name: name.into(),
+            base_from_bin,
+            inner_size,
+            wall_thickness,
+            floor_thickness: wall_thickness,
+            wall_compliance,
+        }
+    }
+
     /// The floor and the four walls as boxes `(base_from_box, half_extents)` in the base frame.
     /// The floor comes first, then the walls in [`BinWall::ALL`] order.
     pub fn boxes(&self) -> Vec<(Pose, Vector3<f64>)> {
@@ -166,21 +196,16 @@ mod tests {
     use nalgebra::UnitQuaternion;
 
     fn bin() -> Bin {
-        Bin {
-            name: "target".into(),
-            base_from_bin: Pose::from_parts(
+        Bin::new(
+            "target",
+            Pose::from_parts(
                 Translation3::new(0.4763, 0.275, 0.005),
                 UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians()),
             ),
-            inner_size: Vector3::new(0.189, 0.279, 0.08),
-            wall_thickness: 0.005,
-            floor_thickness: 0.005,
-            wall_compliance: WallCompliance {
-                stiffness: 3000.0,
-                damping: 30.0,
-                max_deflection: 0.01,
-            },
-        }
+            Vector3::new(0.189, 0.279, 0.08),
+            0.005,
+            WallCompliance::new(3000.0, 30.0, 0.01),
+        )
     }
 
     #[test]

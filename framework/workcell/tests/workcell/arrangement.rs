@@ -17,21 +17,16 @@ fn soap() -> CuboidModel {
 }
 
 fn bin(x: f64, y: f64, z: f64) -> Bin {
-    Bin {
-        name: "b".into(),
-        base_from_bin: Pose::from_parts(
+    Bin::new(
+        "b",
+        Pose::from_parts(
             Translation3::new(0.5, 0.2, 0.01),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4),
         ),
-        inner_size: Vector3::new(x, y, z),
-        wall_thickness: 0.005,
-        floor_thickness: 0.005,
-        wall_compliance: WallCompliance {
-            stiffness: 3000.0,
-            damping: 30.0,
-            max_deflection: 0.01,
-        },
-    }
+        Vector3::new(x, y, z),
+        0.005,
+        WallCompliance::new(3000.0, 30.0, 0.01),
+    )
 }
 
 fn default_arrangement() -> (Scene, Arrangement) {

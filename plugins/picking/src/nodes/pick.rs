@@ -16,8 +16,8 @@ use super::workcell_access::{
     robot_model, tool_pose, workcell, yaw_of,
 };
 use crate::{
-    PickMotion, PickParams, StepSpeeds, TransitPlanner, first_workable_pick_motion, lip_room_along,
-    over_pick_pose, planned_pick_steps, side_face_pick_points,
+    PickMotion, PickParams, StepSpeeds, TransitPlanner, lip_room_along, over_pick_pose,
+    planned_pick_steps, side_face_pick_points, workable_pick_motion,
 };
 
 /// Whether the arm reaches the pose above the pick and runs the approach, the descent and
@@ -224,40 +224,26 @@ impl StatefulAction for Pick {
                 && planner.reaches(&joints, &over_pick_pose(m, clear_height))
         };
         let side_faces = self.side_faces_deg.get(ctx)?.to_radians();
-        let motion =
-            first_workable_pick_motion(&pick, yaw, &params, max_tilt, room_along, workable)
-                .or_else(|| {
-                    // Out of reach at the point: another face of the estimate, tilted at most
-                    // `side_faces` (a bar on its end leaning on the wall nearest the robot).
-                    let (m, pose) = face_model.as_ref().filter(|_| side_faces > 0.0)?;
-                    let picked = face_nearest(pose, &pick.normal);
-                    // With the tool tilted far, the wrist swings low beside the bin: the whole
-                    // motion from above the pick to the lift must clear the walls too.
-                    let clear_all_along = |m: &PickMotion| {
-                        workable(m)
-                            && whole_pick_is_clear(
-                                check,
-                                &joints,
-                                m,
-                                &over_pick_pose(m, clear_height),
-                            )
-                    };
-                    side_face_pick_points(m, pose, picked, side_faces)
-                        .into_iter()
-                        .find_map(|side| {
-                            let room =
-                                |d: &Vector3<f64>| lip_room_along(&side, m, pose, cup_radius, d);
-                            first_workable_pick_motion(
-                                &side,
-                                yaw,
-                                &params,
-                                max_tilt,
-                                room,
-                                clear_all_along,
-                            )
-                        })
-                })
-                .unwrap_or_else(|| PickMotion::new(&pick, yaw, &params));
+        let motion = workable_pick_motion(&pick, yaw, &params, max_tilt, room_along, workable)
+            .or_else(|| {
+                // Out of reach at the point: another face of the estimate, tilted at most
+                // `side_faces` (a bar on its end leaning on the wall nearest the robot).
+                let (m, pose) = face_model.as_ref().filter(|_| side_faces > 0.0)?;
+                let picked = face_nearest(pose, &pick.normal);
+                // With the tool tilted far, the wrist swings low beside the bin: the whole
+                // motion from above the pick to the lift must clear the walls too.
+                let clear_all_along = |m: &PickMotion| {
+                    workable(m)
+                        && whole_pick_is_clear(check, &joints, m, &over_pick_pose(m, clear_height))
+                };
+                side_face_pick_points(m, pose, picked, side_faces)
+                    .into_iter()
+                    .find_map(|side| {
+                        let room = |d: &Vector3<f64>| lip_room_along(&side, m, pose, cup_radius, d);
+                        workable_pick_motion(&side, yaw, &params, max_tilt, room, clear_all_along)
+                    })
+            })
+            .unwrap_or_else(|| PickMotion::new(&pick, yaw, &params));
         count(workcell, |c| c.picks += 1);
         let steps = planned_pick_steps(planner, &motion, clear_height, &speeds);
         self.run = Some((MotionSequence::new(steps), object));

@@ -339,7 +339,6 @@ mod tests {
     use crate::synthetic_bin::{SyntheticBin, soap};
     use crate::{AdaptivePushParams, adaptive_push, wall_penetration};
     use tightpack_workcell::nalgebra::Translation3;
-    use tightpack_workcell::scene::WallCompliance;
 
     /// Cells 0 and 1 of the grid placed, the corner cell 2 (+x −y) to fill next, 4.5 mm from
     /// both walls; the capture taken with the object held 8 cm above the target does not show
@@ -360,18 +359,7 @@ mod tests {
             .into_iter()
             .filter(|p| !(on_a_wall(p) && p.x > 0.03 && p.y < 0.0))
             .collect();
-        let bin = Bin {
-            name: "target".into(),
-            base_from_bin: Pose::identity(),
-            inner_size: Vector3::new(2.0 * synthetic.hx, 2.0 * synthetic.hy, synthetic.wall),
-            wall_thickness: 0.005,
-            floor_thickness: 0.005,
-            wall_compliance: WallCompliance {
-                stiffness: 3000.0,
-                damping: 30.0,
-                max_deflection: 0.01,
-            },
-        };
+        let bin = synthetic.bin();
         let held = Translation3::new(0.0, 0.0, 0.08) * targets[2];
         (bin, captured, targets[2], held)
     }
