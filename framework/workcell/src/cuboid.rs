@@ -108,6 +108,16 @@ impl Face {
         Face::ALL.into_iter().find(|f| f.name() == name)
     }
 
+    /// The face whose outward normal is nearest `direction` (model frame): the largest
+    /// component of the direction names it.
+    pub fn facing(direction: &Vector3<f64>) -> Face {
+        let i = direction.iamax();
+        Face {
+            axis: FaceAxis::from_index(i).unwrap_or(FaceAxis::Z),
+            positive: direction[i] >= 0.0,
+        }
+    }
+
     /// The opposite face.
     pub fn opposite(self) -> Face {
         Face {
@@ -170,13 +180,7 @@ impl CuboidModel {
 
     /// The face pointing most nearly up (world +z) for an object at `world_from_model`.
     pub fn up_face(&self, world_from_model: &Pose) -> Face {
-        // The model-frame direction of world up; its largest component names the face.
-        let up_in_model = world_from_model.rotation.inverse() * Vector3::z();
-        let i = up_in_model.iamax();
-        Face {
-            axis: FaceAxis::from_index(i).unwrap_or(FaceAxis::Z),
-            positive: up_in_model[i] >= 0.0,
-        }
+        Face::facing(&(world_from_model.rotation.inverse() * Vector3::z()))
     }
 
     /// The rotations that map the box onto itself (its proper symmetry group).

@@ -45,15 +45,6 @@ fn whole_pick_is_clear(
         })
 }
 
-/// The face of a box at `base_from_object` whose outward normal is nearest `normal`.
-fn face_nearest(base_from_object: &Pose, normal: &Vector3<f64>) -> Face {
-    let local = base_from_object.rotation.inverse() * normal;
-    Face::ALL
-        .into_iter()
-        .max_by(|a, b| a.normal().dot(&local).total_cmp(&b.normal().dot(&local)))
-        .unwrap_or(Face::ALL[4])
-}
-
 /// The largest cup tilt from a face's normal, as a fraction of the seal's angle tolerance: the
 /// lip lands on one edge first and must still seal when pressed on.
 const TILT_OF_TOLERANCE: f64 = 2.0 / 3.0;
@@ -70,6 +61,13 @@ const TILT_OF_TOLERANCE: f64 = 2.0 / 3.0;
 /// `max_tilt_deg` (and two thirds of the cup's angle tolerance), at the pick point or with the
 /// lip moved the way it leans as far as the face leaves room, the first such motion that
 /// clears the walls and is reachable ([`workable_pick_motion`](crate::workable_pick_motion)).
+///
+/// With `side_faces_deg` above 0 and no such motion, the other faces of `object` tilted at
+/// most that far from level are tried the same way, nearest level first
+/// ([`side_face_pick_points`](crate::side_face_pick_points)), each motion also checked from
+/// above the pick to the lift against the bins: a bar standing on its end and leaning on the
+/// wall nearest the robot is then taken by its large face, the tool tilted (beyond the
+/// paper's top-down picks). `object_from_tool` says which face the cup holds.
 ///
 /// - **Success**: the cup holds the object, lifted; `object_from_tool` is its offset under the
 ///   cup (when `object` was given).
@@ -228,18 +226,20 @@ impl StatefulAction for Pick {
             .or_else(|| {
                 // Out of reach at the point: another face of the estimate, tilted at most
                 // `side_faces` (a bar on its end leaning on the wall nearest the robot).
-                let (m, pose) = face_model.as_ref().filter(|_| side_faces > 0.0)?;
-                let picked = face_nearest(pose, &pick.normal);
+                let (object_model, pose) = face_model.as_ref().filter(|_| side_faces > 0.0)?;
+                let picked = Face::facing(&(pose.rotation.inverse() * pick.normal));
                 // With the tool tilted far, the wrist swings low beside the bin: the whole
                 // motion from above the pick to the lift must clear the walls too.
-                let clear_all_along = |m: &PickMotion| {
-                    workable(m)
-                        && whole_pick_is_clear(check, &joints, m, &over_pick_pose(m, clear_height))
+                let clear_all_along = |motion: &PickMotion| {
+                    let above = over_pick_pose(motion, clear_height);
+                    workable(motion) && whole_pick_is_clear(check, &joints, motion, &above)
                 };
-                side_face_pick_points(m, pose, picked, side_faces)
+                side_face_pick_points(object_model, pose, picked, side_faces)
                     .into_iter()
                     .find_map(|side| {
-                        let room = |d: &Vector3<f64>| lip_room_along(&side, m, pose, cup_radius, d);
+                        let room = |d: &Vector3<f64>| {
+                            lip_room_along(&side, object_model, pose, cup_radius, d)
+                        };
                         workable_pick_motion(&side, yaw, &params, max_tilt, room, clear_all_along)
                     })
             })

@@ -76,18 +76,11 @@ fn optional<T: Clone + Send + Sync + 'static>(
     }
 }
 
-/// The face of the held object whose outward normal points most nearly against the tool's z
-/// axis (the cup's axis, into the object), for the object at `object_from_tool` under the tool.
+/// The face of the held object under the cup: the one whose outward normal points most nearly
+/// against the tool's z axis (the cup's axis, into the object), for the object at
+/// `object_from_tool`.
 fn face_under_cup(object_from_tool: &Pose) -> Face {
-    let into_object = object_from_tool.rotation * Vector3::z();
-    Face::ALL
-        .into_iter()
-        .min_by(|a, b| {
-            a.normal()
-                .dot(&into_object)
-                .total_cmp(&b.normal().dot(&into_object))
-        })
-        .unwrap_or(Face::ALL[4])
+    Face::facing(&-(object_from_tool.rotation * Vector3::z()))
 }
 
 fn topple_reason(error: &ToppleError) -> &'static str {
