@@ -2,7 +2,8 @@
 //! embedded default assets.
 //!
 //! The loaders themselves are methods of the types they build: [`crate::scene::Scene::from_file`],
-//! [`crate::CuboidModel::from_file`], [`crate::scene::CameraModel::from_file`].
+//! [`crate::CuboidModel::from_file`], [`crate::scene::CameraModel::from_file`];
+//! what drives a workcell (its backends) is a [`WorkcellFile`].
 //!
 //! ```
 //! use std::path::Path;
@@ -21,6 +22,7 @@ mod cuboid_file;
 mod pose_reader;
 mod quantity;
 mod scene_file;
+mod workcell_file;
 mod yaml_node;
 
 pub use asset_error::{AssetError, AssetErrorKind, nearest_name};
@@ -35,4 +37,7 @@ pub use cuboid_file::CUBOID_KEYS;
 pub use pose_reader::POSE_KEYS;
 pub use quantity::Quantity;
 pub use scene_file::SCENE_KEYS;
+pub use workcell_file::{
+    DEFAULT_BACKEND, WORKCELL_CAMERA_KEYS, WORKCELL_KEYS, WorkcellCamera, WorkcellFile,
+};
 pub use yaml_node::{YamlKey, YamlNode, YamlValue};
