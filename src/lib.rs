@@ -3,6 +3,7 @@
 
 use tightpack_bt::Registry;
 
+pub mod backend;
 pub mod episode;
 pub mod evaluation;
 

@@ -32,12 +32,31 @@ fn issue_example_reports_failure_with_count_3() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&result).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&result).unwrap();
+    // Without --workcell the tree runs on the simulated workcell: the engine's keys come first,
+    // in this order, then the metrics and the episode's settings.
+    let keys = [
+        "\"status\"",
+        "\"ticks\"",
+        "\"world_time_s\"",
+        "\"blackboard\"",
+        "\"metrics\"",
+    ];
+    let at: Vec<usize> = keys.iter().map(|k| text.find(k).unwrap()).collect();
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(
-        json,
-        serde_json::json!({"status": "failure", "ticks": 1, "world_time_s": 0.0, "blackboard": {"count": 3}})
+        (&json["status"], &json["ticks"], &json["world_time_s"]),
+        (
+            &serde_json::json!("failure"),
+            &serde_json::json!(1),
+            &serde_json::json!(0.0)
+        )
     );
+    // The root scope's scalar entries: the tree's `count` beside those seeded for every tree.
+    assert_eq!(json["blackboard"]["count"], 3);
+    assert_eq!(json["blackboard"]["seed"], 0);
+    assert_eq!(json["backend"], "sim");
 }
 
 #[test]
@@ -72,9 +91,18 @@ fn sleep_advances_world_time_not_wall_time() {
         (json["world_time_s"].as_f64().unwrap() - 5.0).abs() < 1e-9,
         "{json}"
     );
+    let blackboard = &json["blackboard"];
     assert_eq!(
-        json["blackboard"],
-        serde_json::json!({"done": true, "label": "ok", "ratio": 0.5})
+        (
+            &blackboard["done"],
+            &blackboard["label"],
+            &blackboard["ratio"]
+        ),
+        (
+            &serde_json::json!(true),
+            &serde_json::json!("ok"),
+            &serde_json::json!(0.5)
+        )
     );
 }
 

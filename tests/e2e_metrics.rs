@@ -1,13 +1,12 @@
 //! The episode runner's metrics on hand-built target bins: objects put exactly on the targets
-//! of `Â_goal`, put off them, or not put at all, measured through `run_loaded_episode` as any
+//! of `Â_goal`, put off them, or not put at all, measured through `run_episode` as any
 //! episode is (true poses for Eq. 1, ADI and recall; a final SR300 frame for the volumetric
 //! error).
 
 use std::sync::Arc;
 
-use tightpack::episode::{
-    EpisodeOptions, Perception, SimWorkcellBackend, WorkcellConfig, run_loaded_episode,
-};
+use tightpack::backend::SimBackend;
+use tightpack::episode::{EpisodeOptions, Perception, run_episode};
 use tightpack_bt::TreeLoader;
 use tightpack_sim::SimWorld;
 use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion, Vector3};
@@ -39,12 +38,9 @@ fn measure(world: SimWorld) -> tightpack::episode::EpisodeResult {
     let mut tree = TreeLoader::new(&registry)
         .load_str("main: Main\ntrees:\n  Main: AlwaysSuccess\n", "inline.yaml")
         .expect("inline tree");
-    let config = WorkcellConfig {
-        perception: Perception::Oracle,
-        ..WorkcellConfig::default()
-    };
-    let backend = SimWorkcellBackend::from_world(config, world).expect("backend");
-    run_loaded_episode(&EpisodeOptions::new("inline.yaml"), &mut tree, backend).expect("episode")
+    let options = EpisodeOptions::new("inline.yaml").perception(Perception::Oracle);
+    let mut backend = SimBackend::from_world(world);
+    run_episode(&mut tree, &mut backend, &options, Vec::new()).expect("episode")
 }
 
 #[test]
@@ -56,8 +52,8 @@ fn objects_on_every_target_satisfy_eq1_and_fill_the_volume() {
         .collect();
     let r = measure(world_with(&poses));
     let m = &r.metrics;
-    assert_eq!((m.targets, m.placed, m.transferred), (9, 9, 9));
-    assert!(m.success);
+    assert_eq!((m.targets, m.placed, m.transferred), (9, Some(9), Some(9)));
+    assert_eq!(m.success, Some(true));
     let adi = m.adi_mean_m.expect("nine placements");
     assert!(adi < 0.002, "ADI {adi} m");
     assert_eq!(m.pose_recall["0.005"], 1.0);
@@ -106,9 +102,9 @@ fn bars_turned_and_shifted_off_their_targets_are_transferred_but_not_placed() {
     let r = measure(world_with(&poses));
     let m = &r.metrics;
     assert_eq!(m.targets, 9);
-    assert_eq!(m.transferred, poses.len());
-    assert!(m.placed < poses.len(), "placed {}", m.placed);
-    assert!(!m.success);
+    assert_eq!(m.transferred, Some(poses.len()));
+    assert!(m.placed < Some(poses.len()), "placed {:?}", m.placed);
+    assert_eq!(m.success, Some(false));
     assert!(m.adi_mean_m.expect("placements") > 0.005);
     // Five bars out of nine leave 4/9 of the ideal volume empty, less what the turned bars
     // cover of the empty cells and what the oblique camera sees of their sides.
@@ -123,7 +119,7 @@ fn bars_turned_and_shifted_off_their_targets_are_transferred_but_not_placed() {
 fn an_empty_target_bin_is_all_error() {
     let r = measure(world_with(&[]));
     let m = &r.metrics;
-    assert_eq!((m.placed, m.transferred), (0, 0));
+    assert_eq!((m.placed, m.transferred), (Some(0), Some(0)));
     assert_eq!(m.adi_mean_m, None);
     assert_eq!(m.pose_recall["0.02"], 0.0);
     assert!(
@@ -133,8 +129,8 @@ fn an_empty_target_bin_is_all_error() {
     );
 }
 
-/// `tightpack run` on a tree that uses the sensing plugin picks the simulated workcell by
-/// itself and writes the engine's keys, then `metrics`, in that order.
+/// `tightpack run` without `--workcell` runs on the simulated workcell and writes the engine's
+/// keys, then `metrics`, in that order, and names the backend.
 #[test]
 fn tightpack_run_writes_the_metrics_after_the_engine_keys() {
     let dir = std::env::temp_dir().join(format!("tightpack-e2e-run-{}", std::process::id()));
@@ -193,5 +189,6 @@ fn tightpack_run_writes_the_metrics_after_the_engine_keys() {
     assert_eq!(json["metrics"]["targets"], 9);
     assert_eq!(json["metrics"]["placed"], 0);
     assert_eq!(json["blackboard"]["seed"], 2);
+    assert_eq!(json["backend"], "sim");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,6 +1,6 @@
 //! End-to-end: the packing trees of `trees/` run as whole episodes in the simulated workcell,
 //! through the same library function `tightpack run` and `tightpack eval` use
-//! ([`run_episode`]).
+//! ([`run_episode`], through [`run_episode_file`]).
 //!
 //! Seeds are few (each episode is a minute of simulated robot time): these check that the
 //! pipeline works, not the paper's statistics (that is `tightpack eval`).
@@ -9,9 +9,9 @@ use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use tightpack::backend::SimBackend;
 use tightpack::episode::{
-    EpisodeOptions, EpisodeResult, Perception, SimWorkcellBackend, WorkcellConfig, load_tree,
-    run_episode, run_loaded_episode,
+    EpisodeOptions, EpisodeResult, Perception, load_tree, run_episode, run_episode_file,
 };
 use tightpack_sim::SimWorld;
 use tightpack_workcell::nalgebra::{Translation3, UnitQuaternion, Vector3};
@@ -36,7 +36,7 @@ fn options(tree: &str, scene: Option<&str>, seed: u64) -> EpisodeOptions {
 }
 
 fn run(options: &EpisodeOptions) -> EpisodeResult {
-    let r = run_episode(options).unwrap_or_else(|e| panic!("{}: {e}", options.tree.display()));
+    let r = run_episode_file(options).unwrap_or_else(|e| panic!("{}: {e}", options.tree.display()));
     eprintln!("{r}");
     assert!(
         r.node_errors.is_empty(),
@@ -55,8 +55,8 @@ fn packed_demo(name: &str, seed: u64) -> EpisodeResult {
     let scene = format!("assets/scenes/{name}.yaml");
     let r = run(&options(&tree, Some(&scene), seed).record_trace(true));
     assert_eq!(r.status, "success", "{r}");
-    assert_eq!(r.metrics.placed, r.metrics.targets, "{r}");
-    assert_eq!(r.metrics.transferred, r.metrics.targets, "{r}");
+    assert_eq!(r.metrics.placed, Some(r.metrics.targets), "{r}");
+    assert_eq!(r.metrics.transferred, Some(r.metrics.targets), "{r}");
     r
 }
 
@@ -81,9 +81,9 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
         let r = run(&options("trees/v1_full.yaml", None, seed));
         let m = &r.metrics;
         assert_eq!(r.status, "success", "seed {seed}: {r}");
-        assert_eq!((m.targets, m.placed), (9, 9), "seed {seed}: {r}");
-        assert!(m.success);
-        assert_eq!(m.transferred, 9);
+        assert_eq!((m.targets, m.placed), (9, Some(9)), "seed {seed}: {r}");
+        assert_eq!(m.success, Some(true));
+        assert_eq!(m.transferred, Some(9));
         assert!(m.volumetric_error < 0.01, "seed {seed}: {r}");
         assert!(m.pose_recall["0.005"] == 1.0, "seed {seed}: {r}");
     }
@@ -99,7 +99,7 @@ fn v1_packs_all_nine_targets_within_epsilon_on_several_seeds() {
 fn a_bar_leaning_on_the_near_wall_is_picked_by_its_large_face_and_let_fall_flat() {
     let r = run(&options("trees/v1_full.yaml", None, 3));
     assert_eq!(r.status, "success", "{r}");
-    assert_eq!((r.metrics.targets, r.metrics.placed), (9, 9), "{r}");
+    assert_eq!((r.metrics.targets, r.metrics.placed), (9, Some(9)), "{r}");
 }
 
 /// The goal: V1 packs every pile, not some. Seed 9 stops at 8 objects today.
@@ -108,8 +108,8 @@ fn a_bar_leaning_on_the_near_wall_is_picked_by_its_large_face_and_let_fall_flat(
 fn v1_packs_the_bin_on_every_one_of_ten_seeds() {
     let failed: Vec<String> = (0..10)
         .map(|seed| (seed, run(&options("trees/v1_full.yaml", None, seed))))
-        .filter(|(_, r)| !r.metrics.success)
-        .map(|(seed, r)| format!("seed {seed}: {}/9 placed", r.metrics.placed))
+        .filter(|(_, r)| r.metrics.success != Some(true))
+        .map(|(seed, r)| format!("seed {seed}: {:?}/9 placed", r.metrics.placed))
         .collect();
     assert!(failed.is_empty(), "{}", failed.join("; "));
 }
@@ -123,7 +123,7 @@ fn v5_transfers_everything_with_a_clearly_larger_volumetric_error() {
     let seed = 0;
     let v5 = run(&options("trees/v5_baseline.yaml", None, seed));
     let v1 = run(&options("trees/v1_full.yaml", None, seed));
-    assert_eq!(v5.metrics.transferred, 9, "{v5}");
+    assert_eq!(v5.metrics.transferred, Some(9), "{v5}");
     assert!(
         v5.metrics.volumetric_error > v1.metrics.volumetric_error + 0.05,
         "V5 {:.3} vs V1 {:.3}",
@@ -168,9 +168,8 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
     }
     let o = options("trees/v4_no_topple.yaml", None, 0);
     let mut tree = load_tree(&o).expect("V4 loads");
-    let backend =
-        SimWorkcellBackend::from_world(WorkcellConfig::default(), world).expect("backend");
-    let r = run_loaded_episode(&o, &mut tree, backend).expect("episode");
+    let mut backend = SimBackend::from_world(world);
+    let r = run_episode(&mut tree, &mut backend, &o, Vec::new()).expect("episode");
     eprintln!("{r}");
     assert_eq!(r.status, "failure");
     assert_eq!(
@@ -179,7 +178,7 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
     );
     assert!(r.node_errors.is_empty(), "{:?}", r.node_errors);
     // Nothing was picked: the failure is declared at selection.
-    assert_eq!((r.metrics.picks, r.metrics.transferred), (0, 0));
+    assert_eq!((r.metrics.picks, r.metrics.transferred), (0, Some(0)));
     assert_eq!(r.blackboard["needs_topple"], serde_json::json!(true));
     assert_eq!(r.blackboard["no_valid_face"], serde_json::json!(true));
 }
@@ -290,7 +289,7 @@ fn every_other_demo_succeeds() {
     ] {
         let r = run(&options(tree, Some(scene), 0));
         assert_eq!(r.status, "success", "{tree}: {r}");
-        assert!(r.metrics.success, "{tree}: {r}");
+        assert_eq!(r.metrics.success, Some(true), "{tree}: {r}");
     }
 }
 
@@ -318,13 +317,16 @@ fn the_same_seed_gives_the_same_trace_twice() {
 fn v1_topples_bars_standing_on_their_narrow_face_and_places_them() {
     let o = options("trees/v1_full.yaml", None, 0).record_trace(true);
     let mut tree = load_tree(&o).expect("V1 loads");
-    let backend = SimWorkcellBackend::from_world(WorkcellConfig::default(), narrow_face_pile())
-        .expect("backend");
-    let r = run_loaded_episode(&o, &mut tree, backend).expect("episode");
+    let mut backend = SimBackend::from_world(narrow_face_pile());
+    let r = run_episode(&mut tree, &mut backend, &o, Vec::new()).expect("episode");
     eprintln!("{r}\n{:?}", r.blackboard);
     assert!(r.node_errors.is_empty(), "{:?}", r.node_errors);
     // Three bars for nine targets: the episode runs out of objects, after placing all three.
     assert_eq!(r.status, "failure");
     assert!(r.metrics.topples >= 3, "{r}");
-    assert_eq!((r.metrics.transferred, r.metrics.placed), (3, 3), "{r}");
+    assert_eq!(
+        (r.metrics.transferred, r.metrics.placed),
+        (Some(3), Some(3)),
+        "{r}"
+    );
 }

@@ -9,7 +9,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use tightpack::episode::{EpisodeOptions, EpisodeResult, Perception, run_episode};
+use tightpack::episode::{EpisodeOptions, EpisodeResult, Perception, run_episode_file};
 
 /// Far more ticks than any of these episodes needs (they end in 30,000 or fewer).
 const MAX_TICKS: u64 = 60_000;
@@ -33,7 +33,7 @@ fn fingerprint(r: &EpisodeResult) -> String {
         "{:016x} {:016x} placed={} ticks={}",
         fnv1a(trace.as_bytes()),
         fnv1a(blackboard.as_bytes()),
-        r.metrics.placed,
+        r.metrics.placed.expect("the simulator measures placements"),
         r.ticks
     )
 }
@@ -83,7 +83,7 @@ fn the_packing_trees_behave_exactly_as_pinned() {
         if let Some(scene) = scene {
             options = options.scene_file(path(&scene));
         }
-        let r = run_episode(&options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = run_episode_file(&options).unwrap_or_else(|e| panic!("{name}: {e}"));
         writeln!(measured, "{name} {}", fingerprint(&r)).expect("a String");
     }
     if std::env::var_os("TIGHTPACK_UPDATE_TRACE_HASHES").is_some() {

@@ -17,6 +17,20 @@ pub enum EpisodeError {
     /// The scene file did not load.
     #[error("{0}")]
     Scene(Box<tightpack_workcell::asset::AssetError>),
+    /// The workcell file did not load, or names a backend or camera this build lacks.
+    #[error("{0}")]
+    Workcell(Box<tightpack_workcell::asset::AssetError>),
+    /// The episode's settings contradict each other (a scene given twice).
+    #[error("{0}")]
+    Settings(String),
+    /// A backend could not open or drive its devices (a robot that does not answer).
+    #[error("backend `{backend}`: {message}")]
+    Backend {
+        /// The backend's name.
+        backend: String,
+        /// What went wrong.
+        message: String,
+    },
     /// The simulated workcell could not be built (a pile that does not fit, a bad robot).
     #[error("cannot build the simulated workcell: {0}")]
     Simulator(Box<tightpack_sim::SimError>),
@@ -30,8 +44,8 @@ pub enum EpisodeError {
         /// What is wrong with it.
         source: Box<tightpack_workcell::ArrangementError>,
     },
-    /// The world clock failed (physics diverged).
-    #[error("the simulation stopped: {0}")]
+    /// The world clock failed (physics diverged, the robot's clock stopped).
+    #[error("the world clock stopped: {0}")]
     Clock(String),
     /// A snapshot, trace or result file could not be written.
     #[error("cannot write {path}: {message}")]
@@ -42,7 +56,7 @@ pub enum EpisodeError {
         message: String,
     },
     /// A shared hardware handle was poisoned by a panic in another thread.
-    #[error("the simulated workcell is unusable: {0}")]
+    #[error("the workcell is unusable: {0} was poisoned by a panic")]
     Poisoned(&'static str),
 }
 

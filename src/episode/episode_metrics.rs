@@ -1,5 +1,6 @@
-//! The paper's evaluation metrics of one episode, measured on the simulator's true poses and
-//! on what the target cameras see at the end.
+//! The paper's evaluation metrics of one episode, measured on the true poses where the backend
+//! knows them ([`Workcell::ground_truth`]: the simulator) and on what the target cameras see at
+//! the end.
 //!
 //! - `placed`: targets of `Â_goal` matched one to one by an object within `ε` (Eq. 1, ADI
 //!   distance, [`ArrangementMatch`]); `success` is Eq. 1 for every target of every target bin.
@@ -11,10 +12,15 @@
 //! - `adi_mean_m` and `pose_recall`: each object in a target bin against its closest target pose
 //!   (the paper's pose-recall definition, [`placement_errors`] and [`pose_recall`]).
 //! - The action counters come from the primitives' [`PackingCounters`].
+//!
+//! On a backend without ground truth (a real arm) the metrics that need the true poses are
+//! not measured: `placed`, `transferred`, `success` and `adi_mean_m` are `null` and
+//! `pose_recall` is empty; `targets`, `volumetric_error` (the cameras), the counters and the
+//! times are measured as in simulation.
 
 use std::collections::BTreeMap;
 
-use tightpack_workcell::hardware::{PackingCounters, TrueObject, Workcell};
+use tightpack_workcell::hardware::{GroundTruth, PackingCounters, TrueObject, Workcell};
 use tightpack_workcell::metrics::{
     Adi, ArrangementMatch, VolumetricError, placement_errors, pose_recall, volumetric_error,
 };
@@ -38,23 +44,24 @@ pub const DEFAULT_PLACEMENT_EPSILON: f64 = 0.01;
 const IN_BIN_MARGIN: f64 = 0.01;
 
 /// The metrics of one episode (the `"metrics"` object of the result JSON, keys in this order).
+/// The fields that need the true poses are `None` (`null`) on a backend without ground truth.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EpisodeMetrics {
     /// Target poses over all target bins.
     pub targets: usize,
     /// Targets matched within `ε` by Eq. 1.
-    pub placed: usize,
+    pub placed: Option<usize>,
     /// Objects resting inside a target bin.
-    pub transferred: usize,
+    pub transferred: Option<usize>,
     /// Every target matched within `ε` (Eq. 1 holds for every target bin).
-    pub success: bool,
+    pub success: Option<bool>,
     /// Unoccupied fraction of the ideal target volume, in `[0, 1]`.
     pub volumetric_error: f64,
     /// Mean ADI of the transferred objects to their closest targets, metres (`null` when
-    /// nothing was transferred).
+    /// nothing was transferred, or without ground truth).
     pub adi_mean_m: Option<f64>,
     /// Threshold in metres (as text, `"0.005"`) → fraction of transferred objects whose ADI to
-    /// the closest target is below it.
+    /// the closest target is below it (empty without ground truth).
     pub pose_recall: BTreeMap<String, f64>,
     /// Pick attempts.
     pub picks: u32,
@@ -68,7 +75,8 @@ pub struct EpisodeMetrics {
     pub push_collisions: u32,
     /// Fine-correction actions.
     pub corrections: u32,
-    /// Simulated (world) time of the episode, seconds.
+    /// World time of the episode as the backend keeps it (simulated physics time, the
+    /// controller's clock), seconds.
     pub sim_time_s: f64,
     /// Wall-clock time of the episode, seconds.
     pub wall_time_s: f64,
@@ -194,25 +202,60 @@ pub fn final_volumetric_error(
     Ok(total)
 }
 
-/// Assembles the metrics from the measured parts.
+/// The true objects less the one on the cup: an object still held over a target bin when the
+/// episode ends is neither transferred nor placed.
+pub fn resting_objects(truth: &dyn GroundTruth) -> Vec<TrueObject> {
+    let held = truth.held_object();
+    truth
+        .objects()
+        .into_iter()
+        .filter(|o| Some(o.index) != held)
+        .collect()
+}
+
+/// The packing now on the workcell's true poses, `None` when it has no ground truth.
+pub fn packing_state(
+    workcell: &Workcell,
+    arrangements: &[Arrangement],
+    epsilon: f64,
+) -> Result<Option<PackingState>, EpisodeError> {
+    let Some(truth) = &workcell.ground_truth else {
+        return Ok(None);
+    };
+    let truth = truth
+        .lock()
+        .map_err(|_| EpisodeError::Poisoned("the ground truth"))?;
+    Ok(Some(PackingState::measure(
+        &workcell.scene,
+        arrangements,
+        &resting_objects(&*truth),
+        epsilon,
+    )))
+}
+
+/// Assembles the metrics from the measured parts (`state`: `None` without ground truth).
 pub fn episode_metrics(
-    state: &PackingState,
+    state: Option<&PackingState>,
+    targets: usize,
     volumetric: &VolumetricError,
     counters: &PackingCounters,
     sim_time_s: f64,
     wall_time_s: f64,
 ) -> EpisodeMetrics {
-    let errors = &state.placement_errors;
+    let errors = state.map_or(&[][..], |s| &s.placement_errors[..]);
     let adi_mean_m = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
-    let pose_recall = pose_recall(errors, &RECALL_THRESHOLDS)
-        .into_iter()
-        .map(|p| (format!("{}", p.threshold), p.recall))
-        .collect();
+    let pose_recall = match state {
+        Some(_) => pose_recall(errors, &RECALL_THRESHOLDS)
+            .into_iter()
+            .map(|p| (format!("{}", p.threshold), p.recall))
+            .collect(),
+        None => BTreeMap::new(),
+    };
     EpisodeMetrics {
-        targets: state.targets,
-        placed: state.placed,
-        transferred: state.transferred,
-        success: state.is_complete(),
+        targets,
+        placed: state.map(|s| s.placed),
+        transferred: state.map(|s| s.transferred),
+        success: state.map(PackingState::is_complete),
         volumetric_error: volumetric.unoccupied_fraction(),
         adi_mean_m,
         pose_recall,

@@ -1,4 +1,5 @@
-//! What one episode runs: a tree, a scene, a seed, the perception mode and its noise.
+//! What one episode runs: a tree, a workcell and its scene, a seed, the perception mode and
+//! its noise.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -32,10 +33,13 @@ impl SceneSource {
     }
 }
 
-/// The settings of the simulated workcell behind a tree (the part `tightpack run` and
+/// The workcell behind a tree and the settings of its episode (the part `tightpack run` and
 /// `tightpack eval` share with the CLI flags).
 #[derive(Debug, Clone)]
 pub struct WorkcellConfig {
+    /// The workcell file (`--workcell`): its backend, scene and cameras. `None`: the simulated
+    /// workcell of [`WorkcellConfig::scene`].
+    pub file: Option<PathBuf>,
     /// The scene.
     pub scene: SceneSource,
     /// The episode seed: the pile, the camera noise, the oracle's perturbations.
@@ -55,6 +59,7 @@ pub struct WorkcellConfig {
 impl Default for WorkcellConfig {
     fn default() -> Self {
         WorkcellConfig {
+            file: None,
             scene: SceneSource::Default,
             seed: 0,
             perception: Perception::Sensed,
@@ -66,7 +71,7 @@ impl Default for WorkcellConfig {
     }
 }
 
-/// One episode: a tree file in a simulated workcell.
+/// One episode: a tree file, the workcell behind it, and how the tree is run.
 #[derive(Debug, Clone)]
 pub struct EpisodeOptions {
     /// The tree file.
@@ -101,6 +106,12 @@ impl EpisodeOptions {
             halt_flag: None,
             root_overrides: Vec::new(),
         }
+    }
+
+    /// Sets the workcell file (its backend, scene and cameras).
+    pub fn workcell_file(mut self, path: impl Into<PathBuf>) -> Self {
+        self.workcell.file = Some(path.into());
+        self
     }
 
     /// Sets the scene file.

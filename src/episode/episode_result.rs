@@ -4,13 +4,25 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use tightpack_bt::observer::TraceEvent;
+use tightpack_bt::{RunEnd, RunOutcome, Status, Tree};
 
-use super::EpisodeMetrics;
+use super::{EpisodeMetrics, WorkcellConfig};
+
+/// Why a run ended early, as the result and the summary say it; `None` for a run that
+/// finished by itself.
+pub fn cut_short_reason(outcome: &RunOutcome) -> Option<&'static str> {
+    match outcome.end {
+        RunEnd::Finished if outcome.status == Status::Skipped => Some("the root was skipped"),
+        RunEnd::Finished => None,
+        RunEnd::TickLimit => Some("tick limit reached; tree halted"),
+        RunEnd::Halted => Some("interrupted; tree halted"),
+    }
+}
 
 /// One episode's outcome, serialised as the `--result-json` file: the engine's keys
 /// (`status`, `ticks`, `world_time_s`, `blackboard`) unchanged, then `metrics`, then the
-/// episode's settings (`tree`, `scene`, `seed`, `perception`, `noise`) so that a line of an
-/// evaluation's JSON-lines file stands alone.
+/// episode's settings (`tree`, `scene`, `seed`, `perception`, `noise`, `backend`) so that a
+/// line of an evaluation's JSON-lines file stands alone.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EpisodeResult {
     /// `success` or `failure` (a tick limit or a halt is a failure).
@@ -33,6 +45,11 @@ pub struct EpisodeResult {
     pub perception: String,
     /// `none`, `low`, `high` (or `custom`).
     pub noise: String,
+    /// The arm backend (`sim`, …).
+    pub backend: String,
+    /// The backend's own figures, when it reports any.
+    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    pub backend_report: serde_json::Map<String, serde_json::Value>,
     /// Why the run ended early, if it did (`tick limit`, `interrupted`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cut_short: Option<String>,
@@ -48,7 +65,58 @@ pub struct EpisodeResult {
     pub node_errors: Vec<String>,
 }
 
+/// What [`EpisodeResult::new`] assembles a result from, besides the tree and its outcome.
+pub struct EpisodeParts {
+    /// The tree file, as the result names it.
+    pub tree_path: String,
+    /// The measured metrics.
+    pub metrics: EpisodeMetrics,
+    /// The backend's name.
+    pub backend: String,
+    /// The backend's own figures.
+    pub backend_report: serde_json::Map<String, serde_json::Value>,
+    /// The status changes, when recorded.
+    pub trace: Option<Vec<TraceEvent>>,
+}
+
 impl EpisodeResult {
+    /// The result of `tree` after a run that ended as `outcome`, in the workcell of `config`.
+    pub fn new(
+        tree: &Tree,
+        outcome: &RunOutcome,
+        config: &WorkcellConfig,
+        scene: &str,
+        parts: EpisodeParts,
+    ) -> EpisodeResult {
+        EpisodeResult {
+            status: if outcome.succeeded() {
+                "success"
+            } else {
+                "failure"
+            }
+            .to_string(),
+            ticks: outcome.ticks,
+            world_time_s: outcome.world_time.as_secs_f64(),
+            blackboard: tree.root_entries(),
+            metrics: parts.metrics,
+            tree: parts.tree_path,
+            scene: scene.to_string(),
+            seed: config.seed,
+            perception: config.perception.name().to_string(),
+            noise: config.noise.name().unwrap_or("custom").to_string(),
+            backend: parts.backend,
+            backend_report: parts.backend_report,
+            cut_short: cut_short_reason(outcome).map(str::to_string),
+            trace: parts.trace,
+            node_paths: tree.node_paths().map(str::to_string).collect(),
+            node_errors: tree
+                .errors()
+                .iter()
+                .map(|e| format!("tick {} {}: {}", e.tick, e.node, e.message))
+                .collect(),
+        }
+    }
+
     /// `true` when the tree succeeded.
     pub fn succeeded(&self) -> bool {
         self.status == "success"
@@ -89,21 +157,38 @@ impl fmt::Display for EpisodeResult {
             .map_or(String::new(), |c| format!(" ({c})"));
         writeln!(
             f,
-            "{}{cut}: {} on scene `{}`, seed {}, perception {}, noise {}",
-            self.status, self.tree, self.scene, self.seed, self.perception, self.noise
+            "{}{cut}: {} on scene `{}`, seed {}, perception {}, noise {}, backend {}",
+            self.status,
+            self.tree,
+            self.scene,
+            self.seed,
+            self.perception,
+            self.noise,
+            self.backend
         )?;
-        writeln!(
-            f,
-            "  placed      {}/{} targets within ε (Eq. 1){}",
-            m.placed,
-            m.targets,
-            if m.success { ": packed" } else { "" }
-        )?;
-        writeln!(
-            f,
-            "  transferred {} object(s) into the target bin(s)",
-            m.transferred
-        )?;
+        match (m.placed, m.transferred) {
+            (Some(placed), Some(transferred)) => {
+                writeln!(
+                    f,
+                    "  placed      {placed}/{} targets within ε (Eq. 1){}",
+                    m.targets,
+                    if m.success == Some(true) {
+                        ": packed"
+                    } else {
+                        ""
+                    }
+                )?;
+                writeln!(
+                    f,
+                    "  transferred {transferred} object(s) into the target bin(s)"
+                )?;
+            }
+            _ => writeln!(
+                f,
+                "  placed      - of {} targets (no ground truth: not measured)",
+                m.targets
+            )?,
+        }
         writeln!(
             f,
             "  volumetric  {:.1} % of the ideal volume unoccupied",
@@ -115,6 +200,7 @@ impl fmt::Display for EpisodeResult {
                 "  ADI         {:.1} mm mean to the closest target",
                 1000.0 * adi
             )?,
+            None if m.transferred.is_none() => writeln!(f, "  ADI         - (no ground truth)")?,
             None => writeln!(f, "  ADI         - (nothing transferred)")?,
         }
         let recall: Vec<String> = m

@@ -3,10 +3,14 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tightpack_bt::{Observer, Status, StatusChange};
-use tightpack_workcell::hardware::{PackingCounters, Shared};
+use tightpack_workcell::Arrangement;
+use tightpack_workcell::hardware::{PackingCounters, Shared, Workcell};
 
-/// Counts the targets filled now (Eq. 1 on the true poses).
-pub type PlacedCount = Box<dyn FnMut() -> usize + Send>;
+use super::packing_state;
+
+/// Counts the targets filled now (Eq. 1 on the true poses); `None` when that cannot be known
+/// (no ground truth).
+pub type PlacedCount = Box<dyn FnMut() -> Option<usize> + Send>;
 
 /// Shows `placed/targets · current action` on stderr while a tree runs.
 ///
@@ -47,6 +51,26 @@ impl ProgressObserver {
             current: String::new(),
             transfers: 0,
         }
+    }
+
+    /// The progress of an episode on `workcell` towards `arrangements`: targets filled within
+    /// `epsilon` on the true poses when the workcell has ground truth.
+    pub fn for_workcell(
+        workcell: &Workcell,
+        arrangements: &[Arrangement],
+        epsilon: f64,
+    ) -> ProgressObserver {
+        let (measured, arrangements) = (workcell.clone(), arrangements.to_vec());
+        ProgressObserver::new(
+            arrangements.iter().map(Arrangement::len).sum(),
+            workcell.counters.clone(),
+            Box::new(move || {
+                packing_state(&measured, &arrangements, epsilon)
+                    .ok()
+                    .flatten()
+                    .map(|s| s.placed)
+            }),
+        )
     }
 
     /// The progress bar (a shared handle: clearing a clone clears the line).
@@ -99,12 +123,17 @@ impl Observer for ProgressObserver {
         if transfers != self.transfers {
             self.transfers = transfers;
             let placed = (self.placed)();
-            self.bar.set_position(placed as u64);
+            if let Some(placed) = placed {
+                self.bar.set_position(placed as u64);
+            }
             if self.bar.is_hidden() {
+                let filled = placed.map_or_else(
+                    || "targets filled not known (no ground truth)".to_string(),
+                    |p| format!("{p}/{} targets filled", self.bar.length().unwrap_or(0)),
+                );
                 eprintln!(
-                    "t = {:.1} s: release {transfers}, {placed}/{} targets filled",
-                    change.time.as_secs_f64(),
-                    self.bar.length().unwrap_or(0)
+                    "t = {:.1} s: release {transfers}, {filled}",
+                    change.time.as_secs_f64()
                 );
             }
         }

@@ -1,27 +1,156 @@
-//! [`run_episode`]: load a tree, run it in a fresh simulated workcell, measure the metrics.
+//! [`run_episode`]: one tree on one backend, from the first tick to the measured result; the
+//! one path behind `tightpack run`, `tightpack eval` and the tests.
 
 use tightpack_bt::{Executor, Observer, TraceRecorder, Tree, TreeLoader};
+use tightpack_workcell::hardware::Workcell;
 
-use super::{EpisodeError, EpisodeOptions, EpisodeResult, ObserverFanout, SimWorkcellBackend};
+use super::episode_metrics::{final_volumetric_error, packing_state, scene_arrangements};
+use super::episode_result::EpisodeParts;
+use super::root_entries::{override_root_entry, seed_root_entries};
+use super::{
+    EpisodeError, EpisodeOptions, EpisodeResult, ObserverFanout, Perception, ProgressObserver,
+    Snapshots, episode_metrics,
+};
+use crate::backend::{Backend, WorkcellDescription, open_backend};
 
-/// Loads `options.tree` with the built-in plugins, and runs it as one episode.
+/// Runs `tree` on `backend` as one episode with the settings of `options`, `observers`
+/// watching every status change, and measures the result.
 ///
-/// Nothing here is global: episodes can run in parallel threads (`tightpack eval --jobs`),
-/// each with its own world, and the same options give the same result (the wall time
-/// aside).
+/// The tree's resources get the backend's [`Workcell`] (cameras wrapped for
+/// `options.workcell.snapshots`), the scene and the noise level; the root entries every tree
+/// reads are seeded from the scene and the settings, then `options.root_overrides` written
+/// over them. After the run the metrics are measured through the workcell (true poses where
+/// it has ground truth, a final frame of each target camera), the backend writes its
+/// snapshots and ends the episode.
+///
+/// Nothing here is global: episodes run in parallel threads (`tightpack eval --jobs`), each
+/// on its own backend, and the same tree, backend and settings give the same result (the wall
+/// time aside).
+pub fn run_episode(
+    tree: &mut Tree,
+    backend: &mut dyn Backend,
+    options: &EpisodeOptions,
+    observers: Vec<&mut dyn Observer>,
+) -> Result<EpisodeResult, EpisodeError> {
+    let config = &options.workcell;
+    let mut workcell = backend.workcell().clone();
+    let scene = workcell.scene.clone();
+    let arrangements = scene_arrangements(&scene)?;
+    let snapshots = match &config.snapshots {
+        Some(dir) => Some(Snapshots::start(dir, &mut workcell)?),
+        None => None,
+    };
+    prepare_tree(tree, &workcell, options)?;
+    let mut clock = backend.clock()?;
+
+    let mut executor = Executor::new().rate_hz(options.rate_hz);
+    if let Some(max) = options.max_ticks {
+        executor = executor.max_ticks(max);
+    }
+    if let Some(flag) = &options.halt_flag {
+        executor = executor.halt_flag(flag.clone());
+    }
+    let mut recorder = options.record_trace.then(TraceRecorder::new);
+    let mut progress = config
+        .progress
+        .then(|| ProgressObserver::for_workcell(&workcell, &arrangements, config.epsilon));
+    let bar = progress.as_ref().map(ProgressObserver::bar);
+    let mut all: Vec<&mut dyn Observer> = Vec::new();
+    for o in observers {
+        all.push(o);
+    }
+    all.extend(recorder.as_mut().map(|r| r as &mut dyn Observer));
+    all.extend(progress.as_mut().map(|p| p as &mut dyn Observer));
+    let mut fanout = ObserverFanout(all);
+    let observer = (!fanout.0.is_empty()).then_some(&mut fanout as &mut dyn Observer);
+    let outcome = executor
+        .run(tree, clock.as_mut(), observer)
+        .map_err(|e| EpisodeError::Clock(e.0))?;
+    drop(fanout);
+
+    let wall_time_s = backend.opened_at().elapsed().as_secs_f64();
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let state = packing_state(&workcell, &arrangements, config.epsilon)?;
+    let volumetric = final_volumetric_error(&workcell, &arrangements)?;
+    let counters = *workcell
+        .counters
+        .lock()
+        .map_err(|_| EpisodeError::Poisoned("the action counters"))?;
+    if let Some(snapshots) = &snapshots {
+        backend.write_snapshots(snapshots.dir())?;
+        snapshots.check()?;
+    }
+    let report = backend.finish()?;
+    let targets = arrangements.iter().map(|a| a.len()).sum();
+    let metrics = episode_metrics(
+        state.as_ref(),
+        targets,
+        &volumetric,
+        &counters,
+        report.world_time_s,
+        wall_time_s,
+    );
+    let parts = EpisodeParts {
+        tree_path: options.tree.display().to_string(),
+        metrics,
+        backend: backend.name().to_string(),
+        backend_report: report.extras,
+        trace: recorder.map(|r| r.events().to_vec()),
+    };
+    Ok(EpisodeResult::new(
+        tree,
+        &outcome,
+        config,
+        &scene.name,
+        parts,
+    ))
+}
+
+/// The tree's resources (the workcell, its scene, the noise level) and root entries.
+fn prepare_tree(
+    tree: &mut Tree,
+    workcell: &Workcell,
+    options: &EpisodeOptions,
+) -> Result<(), EpisodeError> {
+    let config = &options.workcell;
+    if config.perception == Perception::Sensed && !config.noise.is_none() {
+        // SenseObjects perturbs only the oracle's poses (its `noise` port); camera
+        // estimates carry the sensing's own errors.
+        tracing::warn!(
+            "--noise {} has no effect with --perception sensed: the sensing nodes perturb \
+             only oracle poses",
+            config.noise.name().unwrap_or("custom")
+        );
+    }
+    let resources = tree.resources_mut();
+    resources.insert(workcell.clone());
+    resources.insert(workcell.scene.clone());
+    resources.insert(config.noise);
+    seed_root_entries(tree, &workcell.scene, config)?;
+    // An evaluation's parameter overrides replace what was seeded.
+    for (key, value) in &options.root_overrides {
+        override_root_entry(tree, key, *value)?;
+    }
+    Ok(())
+}
+
+/// Loads `options.tree`, opens the workcell `options` describe (the simulated one of its
+/// scene and seed without a workcell file), and runs the episode ([`run_episode`]).
 ///
 /// ```no_run
-/// use tightpack::episode::{EpisodeOptions, Perception, run_episode};
+/// use tightpack::episode::{EpisodeOptions, run_episode_file};
 ///
-/// let result = run_episode(&EpisodeOptions::new("trees/v1_full.yaml").seed(3))?;
+/// let result = run_episode_file(&EpisodeOptions::new("trees/v1_full.yaml").seed(3))?;
 /// println!("{}", result.to_json()); // status, ticks, world_time_s, blackboard, metrics, ...
-/// assert!(result.metrics.placed <= result.metrics.targets);
+/// assert!(result.metrics.placed <= Some(result.metrics.targets));
 /// # Ok::<(), tightpack::episode::EpisodeError>(())
 /// ```
-pub fn run_episode(options: &EpisodeOptions) -> Result<EpisodeResult, EpisodeError> {
+pub fn run_episode_file(options: &EpisodeOptions) -> Result<EpisodeResult, EpisodeError> {
     let mut tree = load_tree(options)?;
-    let backend = SimWorkcellBackend::new(options.workcell.clone())?;
-    run_loaded_episode(options, &mut tree, backend)
+    let mut backend = open_backend(&WorkcellDescription::from_config(&options.workcell)?)?;
+    run_episode(&mut tree, backend.as_mut(), options, Vec::new())
 }
 
 /// Loads the tree file of `options` (with its `plugins:` and `include:`s) against the built-in
@@ -41,62 +170,4 @@ pub fn load_tree(options: &EpisodeOptions) -> Result<Tree, EpisodeError> {
                 .map(ToString::to_string)
                 .collect(),
         })
-}
-
-/// Runs an already loaded tree on `backend` (a test's hand-built world, say).
-pub fn run_loaded_episode(
-    options: &EpisodeOptions,
-    tree: &mut Tree,
-    backend: SimWorkcellBackend,
-) -> Result<EpisodeResult, EpisodeError> {
-    run_loaded_episode_observed(options, tree, backend, None)
-}
-
-/// [`run_loaded_episode`] with one more observer of the run (`tightpack eval` measures the
-/// packing after every placement with one).
-pub fn run_loaded_episode_observed(
-    options: &EpisodeOptions,
-    tree: &mut Tree,
-    mut backend: SimWorkcellBackend,
-    extra: Option<&mut dyn Observer>,
-) -> Result<EpisodeResult, EpisodeError> {
-    let mut clock = backend.prepare(tree)?;
-    // An evaluation's parameter overrides replace what the workcell seeded.
-    for (key, value) in &options.root_overrides {
-        tree.blackboard_mut()
-            .set(tightpack_bt::ScopeId::ROOT, key, *value)
-            .map_err(|d| EpisodeError::TreeInvalid {
-                diagnostics: vec![format!("root entry `{key}`: {d}")],
-            })?;
-    }
-    let mut executor = Executor::new().rate_hz(options.rate_hz);
-    if let Some(max) = options.max_ticks {
-        executor = executor.max_ticks(max);
-    }
-    if let Some(flag) = &options.halt_flag {
-        executor = executor.halt_flag(flag.clone());
-    }
-    let mut recorder = options.record_trace.then(TraceRecorder::new);
-    let mut progress = options
-        .workcell
-        .progress
-        .then(|| backend.progress_observer());
-    let mut observers: Vec<&mut dyn Observer> = Vec::new();
-    if let Some(r) = recorder.as_mut() {
-        observers.push(r);
-    }
-    if let Some(p) = progress.as_mut() {
-        observers.push(p);
-    }
-    if let Some(e) = extra {
-        observers.push(e);
-    }
-    let mut fanout = ObserverFanout(observers);
-    let observer: Option<&mut dyn Observer> =
-        (!fanout.0.is_empty()).then_some(&mut fanout as &mut dyn Observer);
-    let outcome = executor
-        .run(tree, &mut clock, observer)
-        .map_err(|e| EpisodeError::Clock(e.0))?;
-    let trace = recorder.map(|r| r.events().to_vec());
-    backend.result(&options.tree.display().to_string(), tree, &outcome, trace)
 }

@@ -1,11 +1,14 @@
 //! `--snapshots DIR`: every frame a tree captures, written as PNG files as it is taken.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use tightpack_sim::render::{write_gray16_png, write_rgb_png};
 use tightpack_workcell::RgbdFrame;
-use tightpack_workcell::hardware::{Camera, CameraError, Shared};
+use tightpack_workcell::hardware::{Camera, CameraError, Shared, Workcell};
+
+use super::EpisodeError;
 
 /// Depth PNG unit: 0.1 mm per count (0.6 m is 6000), so 16 bits reach 6.5 m.
 pub const DEPTH_PNG_UNIT_M: f64 = 1e-4;
@@ -84,7 +87,7 @@ impl Camera for SnapshotCamera {
             .lock()
             .map_err(|_| CameraError::Disconnected {
                 camera: self.name.clone(),
-                reason: "the simulated camera was poisoned by a panic".into(),
+                reason: "the camera was poisoned by a panic".into(),
             })?
             .capture()?;
         if let Err(e) = self.write(&frame)
@@ -93,5 +96,58 @@ impl Camera for SnapshotCamera {
             first.get_or_insert(e);
         }
         Ok(frame)
+    }
+}
+
+/// `--snapshots DIR` for one episode: the workcell's cameras wrapped in [`SnapshotCamera`]s
+/// that share one capture counter, and the first write error, reported at the end.
+pub struct Snapshots {
+    dir: PathBuf,
+    first_error: Arc<Mutex<Option<String>>>,
+}
+
+impl Snapshots {
+    /// Creates `dir` and wraps every camera of `workcell`.
+    pub fn start(dir: &Path, workcell: &mut Workcell) -> Result<Snapshots, EpisodeError> {
+        std::fs::create_dir_all(dir).map_err(|e| EpisodeError::Write {
+            path: dir.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let first_error = Arc::new(Mutex::new(None));
+        let sequence = Arc::new(Mutex::new(0));
+        let cameras = std::mem::take(&mut workcell.cameras);
+        workcell.cameras = cameras
+            .into_iter()
+            .map(|(name, inner)| {
+                let camera: Shared<dyn Camera> = Arc::new(Mutex::new(SnapshotCamera::new(
+                    inner,
+                    name.clone(),
+                    dir,
+                    sequence.clone(),
+                    first_error.clone(),
+                )));
+                (name, camera)
+            })
+            .collect::<BTreeMap<_, _>>();
+        Ok(Snapshots {
+            dir: dir.to_path_buf(),
+            first_error,
+        })
+    }
+
+    /// The directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The first frame that could not be written, as an error.
+    pub fn check(&self) -> Result<(), EpisodeError> {
+        match self.first_error.lock().ok().and_then(|e| e.clone()) {
+            Some(message) => Err(EpisodeError::Write {
+                path: self.dir.clone(),
+                message,
+            }),
+            None => Ok(()),
+        }
     }
 }

@@ -1,4 +1,5 @@
-//! The simulated workcell's flags of `tightpack run` (and, later, `tightpack eval`).
+//! The workcell's flags of `tightpack run`: which workcell (`--workcell`, else the simulated
+//! one of `--scene`) and the episode's settings.
 
 use std::path::PathBuf;
 
@@ -6,11 +7,17 @@ use tightpack_workcell::PerceptionNoise;
 
 use super::{Perception, SceneSource, WorkcellConfig};
 
-/// Flags that put a simulated workcell behind the tree. Giving any of them runs the tree in
-/// the simulated workcell; so does a tree that uses a node of a plugin.
+/// Flags that choose the workcell behind the tree and the episode's settings. Without
+/// `--workcell` the tree runs on the simulated workcell of `--scene`.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct WorkcellArgs {
-    /// Scene of the simulated workcell (default: the embedded assets/scenes/default.yaml)
+    /// Workcell file (assets/workcells/*.yaml): the backend of the arm and cup, the scene
+    /// planned against, each camera's backend [default: the simulated workcell of --scene]
+    #[arg(long)]
+    pub workcell: Option<PathBuf>,
+
+    /// Scene of the workcell (default: the workcell file's, else the embedded
+    /// assets/scenes/default.yaml)
     #[arg(long)]
     pub scene: Option<PathBuf>,
 
@@ -18,8 +25,8 @@ pub struct WorkcellArgs {
     #[arg(long)]
     pub seed: Option<u64>,
 
-    /// `sensed`: the sensing plugin on rendered frames; `oracle`: the simulator's ground truth
-    /// [default: sensed]
+    /// `sensed`: the sensing plugin on the cameras' frames; `oracle`: the simulator's ground
+    /// truth [default: sensed]
     #[arg(long)]
     pub perception: Option<Perception>,
 
@@ -33,18 +40,10 @@ pub struct WorkcellArgs {
 }
 
 impl WorkcellArgs {
-    /// `true` when any workcell flag was given.
-    pub fn any_given(&self) -> bool {
-        self.scene.is_some()
-            || self.seed.is_some()
-            || self.perception.is_some()
-            || self.noise.is_some()
-            || self.snapshots.is_some()
-    }
-
     /// The workcell these flags describe (defaults for the flags not given).
     pub fn config(&self) -> WorkcellConfig {
         WorkcellConfig {
+            file: self.workcell.clone(),
             scene: self
                 .scene
                 .clone()
@@ -56,17 +55,4 @@ impl WorkcellArgs {
             ..WorkcellConfig::default()
         }
     }
-}
-
-/// `true` when the tree at `tree` uses a node that only a plugin provides (sensing, the
-/// primitives, …), i.e. it does not validate against the engine's built-in nodes alone (plus
-/// the dynamic plugins its `plugins:` names, searched in `plugin_dirs`). Such a tree needs a
-/// workcell; one of built-in nodes only runs on the engine's plain simulated clock.
-pub fn uses_plugin_nodes(tree: &std::path::Path, plugin_dirs: &[PathBuf]) -> bool {
-    let builtins = tightpack_bt::Registry::with_builtins();
-    let mut loader = tightpack_bt::TreeLoader::new(&builtins);
-    for dir in plugin_dirs {
-        loader = loader.plugin_dir(dir);
-    }
-    !loader.validate_file(tree).is_empty()
 }

@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use crate::episode::{DEFAULT_PLACEMENT_EPSILON, PackingState, resting_objects};
 use tightpack_bt::{Observer, Status, StatusChange};
-use tightpack_sim::SharedWorld;
 use tightpack_workcell::Arrangement;
+use tightpack_workcell::hardware::{GroundTruth, Shared};
 use tightpack_workcell::scene::Scene;
 
 /// Node types whose Success ends a placement.
@@ -36,7 +36,7 @@ pub struct PlacementStep {
 
 /// Watches a run for placements and corrections and measures the packing after each.
 pub struct PlacementObserver {
-    world: SharedWorld,
+    truth: Shared<dyn GroundTruth>,
     scene: Arc<Scene>,
     arrangements: Vec<Arrangement>,
     /// The measurements, in run order.
@@ -44,10 +44,14 @@ pub struct PlacementObserver {
 }
 
 impl PlacementObserver {
-    /// Observes the episode whose world, scene and targets these are.
-    pub fn new(world: SharedWorld, scene: Arc<Scene>, arrangements: Vec<Arrangement>) -> Self {
+    /// Observes the episode whose true poses, scene and targets these are.
+    pub fn new(
+        truth: Shared<dyn GroundTruth>,
+        scene: Arc<Scene>,
+        arrangements: Vec<Arrangement>,
+    ) -> Self {
         PlacementObserver {
-            world,
+            truth,
             scene,
             arrangements,
             steps: Vec::new(),
@@ -76,14 +80,14 @@ impl Observer for PlacementObserver {
         } else {
             return;
         };
-        // The world is not held between ticks; a busy lock only skips one measurement.
-        let Ok(world) = self.world.try_lock() else {
+        // The truth is not held between ticks; a busy lock only skips one measurement.
+        let Ok(truth) = self.truth.try_lock() else {
             return;
         };
         let state = PackingState::measure(
             &self.scene,
             &self.arrangements,
-            &resting_objects(&world),
+            &resting_objects(&*truth),
             DEFAULT_PLACEMENT_EPSILON,
         );
         let errors = &state.placement_errors;

@@ -11,9 +11,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use anyhow::Context;
+use tightpack::backend::{WorkcellDescription, open_backend};
 use tightpack::episode::{
-    EpisodeError, EpisodeOptions, EpisodeResult, Perception, SceneSource, SimWorkcellBackend,
-    load_tree, run_loaded_episode_observed,
+    EpisodeError, EpisodeOptions, EpisodeResult, Perception, SceneSource, load_tree, run_episode,
+    scene_arrangements,
 };
 use tightpack::evaluation::{
     EPISODES_FILE, EpisodeRecord, PlacementObserver, PlacementStep, Shard, Sweep, SweepEpisode,
@@ -60,21 +61,28 @@ impl EpisodeContext<'_> {
     }
 }
 
-/// Runs one episode as [`tightpack::episode::run_episode`] does, with a [`PlacementObserver`]
-/// measuring the packing after every placement and correction.
+/// Runs one episode ([`run_episode`]) with a [`PlacementObserver`] measuring the packing
+/// after every placement and correction (on the true poses: none without ground truth).
 fn run_observed(
     options: &EpisodeOptions,
 ) -> Result<(EpisodeResult, Vec<PlacementStep>), EpisodeError> {
     let mut tree = load_tree(options)?;
-    let backend = SimWorkcellBackend::new(options.workcell.clone())?;
-    let scene = options.workcell.scene.load()?;
-    let mut observer = PlacementObserver::new(
-        backend.sim().world().clone(),
-        scene,
-        backend.arrangements().to_vec(),
-    );
-    let result = run_loaded_episode_observed(options, &mut tree, backend, Some(&mut observer))?;
-    Ok((result, observer.steps))
+    let mut backend = open_backend(&WorkcellDescription::from_config(&options.workcell)?)?;
+    let workcell = backend.workcell();
+    let mut observer = match &workcell.ground_truth {
+        Some(truth) => Some(PlacementObserver::new(
+            truth.clone(),
+            workcell.scene.clone(),
+            scene_arrangements(&workcell.scene)?,
+        )),
+        None => None,
+    };
+    let observers = observer
+        .iter_mut()
+        .map(|o| o as &mut dyn tightpack_bt::Observer)
+        .collect();
+    let result = run_episode(&mut tree, backend.as_mut(), options, observers)?;
+    Ok((result, observer.map(|o| o.steps).unwrap_or_default()))
 }
 
 /// One line of the plain progress output (and the bar's message).

@@ -1,0 +1,110 @@
+//! [`SimBackend`]: the simulated workcell of `tightpack-sim`, the default backend.
+
+use std::path::Path;
+use std::time::Instant;
+
+use tightpack_bt::Clock;
+use tightpack_sim::{SharedWorld, SimWorkcell, SimWorld};
+use tightpack_workcell::hardware::Workcell;
+
+use super::{Backend, BackendReport, WorkcellDescription};
+use crate::episode::{EpisodeError, write_top_down_views};
+
+/// The catalogue name of the simulated workcell.
+pub const SIM_BACKEND: &str = "sim";
+
+/// The rapier world of a scene with a random settled pile, its [`Workcell`] handles (arm,
+/// suction, one simulated SR300 per scene camera, ground truth, counters) and a clock that
+/// steps physics.
+pub struct SimBackend {
+    sim: SimWorkcell,
+    workcell: Workcell,
+    opened_at: Instant,
+}
+
+impl SimBackend {
+    /// Throws the pile of `description`'s seed into its scene's source bin and lets it settle.
+    pub fn open(description: &WorkcellDescription) -> Result<SimBackend, EpisodeError> {
+        // The wall time of an episode includes throwing and settling its pile.
+        let opened_at = Instant::now();
+        let world = SimWorld::new(description.scene.clone(), description.seed)?;
+        Ok(SimBackend {
+            opened_at,
+            ..SimBackend::from_world(world)
+        })
+    }
+
+    /// The catalogue's constructor ([`super::ARM_BACKENDS`]).
+    pub fn open_boxed(description: &WorkcellDescription) -> Result<Box<dyn Backend>, EpisodeError> {
+        Ok(Box::new(SimBackend::open(description)?))
+    }
+
+    /// Uses an already built world (a test that arranges the pile itself).
+    pub fn from_world(world: SimWorld) -> SimBackend {
+        let sim = SimWorkcell::from_world(world);
+        SimBackend {
+            workcell: sim.workcell(),
+            sim,
+            opened_at: Instant::now(),
+        }
+    }
+
+    /// The simulated workcell (its world, for tests that inspect it).
+    pub fn sim(&self) -> &SimWorkcell {
+        &self.sim
+    }
+}
+
+impl Backend for SimBackend {
+    fn name(&self) -> &str {
+        SIM_BACKEND
+    }
+
+    fn workcell(&self) -> &Workcell {
+        &self.workcell
+    }
+
+    fn workcell_mut(&mut self) -> &mut Workcell {
+        &mut self.workcell
+    }
+
+    fn sim_world(&self) -> Option<&SharedWorld> {
+        Some(self.sim.world())
+    }
+
+    fn clock(&mut self) -> Result<Box<dyn Clock>, EpisodeError> {
+        Ok(Box::new(self.sim.clock()))
+    }
+
+    fn opened_at(&self) -> Instant {
+        self.opened_at
+    }
+
+    /// The top-down view of each target bin (`<bin>_top_down.png`).
+    fn write_snapshots(&self, dir: &Path) -> Result<(), EpisodeError> {
+        let world = self
+            .sim
+            .world()
+            .lock()
+            .map_err(|_| EpisodeError::Poisoned("the physics world"))?;
+        write_top_down_views(&world, dir)
+    }
+
+    /// Stops the arm; the world is dropped with the backend.
+    fn finish(&mut self) -> Result<BackendReport, EpisodeError> {
+        self.workcell
+            .arm
+            .lock()
+            .map_err(|_| EpisodeError::Poisoned("the arm"))?
+            .stop();
+        let world = self
+            .sim
+            .world()
+            .lock()
+            .map_err(|_| EpisodeError::Poisoned("the physics world"))?;
+        Ok(BackendReport {
+            world_time_s: world.time(),
+            extras: serde_json::Map::new(),
+        })
+    }
+}
