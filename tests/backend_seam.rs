@@ -14,8 +14,8 @@ use tightpack_bt::{Clock, ClockError, TreeLoader};
 use tightpack_sensing::{RenderBox, render_box_scene};
 use tightpack_workcell::asset::read_asset;
 use tightpack_workcell::hardware::{
-    Arm, Camera, CameraError, ForceGuard, MotionError, MotionStatus, PackingCounters, Shared,
-    Suction, SuctionError, Workcell,
+    Arm, Camera, CameraError, ForceGuard, MotionError, MotionStatus, Shared, Suction, SuctionError,
+    Workcell,
 };
 use tightpack_workcell::nalgebra::{Translation3, Vector3};
 use tightpack_workcell::robot::{IkOptions, IkTarget, RobotModel};
@@ -356,7 +356,7 @@ fn scripted_cell() -> (ScriptedBackend, Log) {
     let arm = Arc::new(Mutex::new(ScriptedArm {
         tool: robot.base_from_tool(&home).expect("home pose"),
         joints: home,
-        robot,
+        robot: robot.clone(),
         motion: None,
         status: MotionStatus::Idle,
         bar_top: (
@@ -388,19 +388,14 @@ fn scripted_cell() -> (ScriptedBackend, Log) {
         };
         cameras.insert(spec.name.clone(), Arc::new(Mutex::new(camera)));
     }
-    let workcell = Workcell {
-        scene,
-        arm: arm.clone(),
-        suction: Arc::new(Mutex::new(ScriptedCup {
-            vacuum: false,
-            attached: false,
-            on_bar,
-            log: log.clone(),
-        })),
-        cameras,
-        ground_truth: None,
-        counters: Arc::new(Mutex::new(PackingCounters::default())),
+    let cup = ScriptedCup {
+        vacuum: false,
+        attached: false,
+        on_bar,
+        log: log.clone(),
     };
+    let mut workcell = Workcell::new(scene, robot, arm.clone(), Arc::new(Mutex::new(cup)));
+    workcell.cameras = cameras;
     let backend = ScriptedBackend {
         workcell,
         arm,

@@ -12,6 +12,7 @@ use std::sync::{Arc, Mutex};
 
 use nalgebra::Vector3;
 
+use crate::robot::RobotModel;
 use crate::scene::Scene;
 use crate::{Pose, RgbdFrame};
 
@@ -163,10 +164,15 @@ pub trait GroundTruth: Send {
 pub type Shared<T> = Arc<Mutex<T>>;
 
 /// Everything a node may drive: put into the tree's resources by the backend.
+///
+/// Build one with [`Workcell::new`] and set the cameras and the ground truth where the
+/// backend has them.
 #[derive(Clone)]
 pub struct Workcell {
     /// The scene the workcell was built from.
     pub scene: Arc<Scene>,
+    /// The robot model of the scene's URDF: kinematics, paths and collision checks.
+    pub robot: Arc<RobotModel>,
     /// The arm.
     pub arm: Shared<dyn Arm>,
     /// The suction cup.
@@ -177,6 +183,40 @@ pub struct Workcell {
     pub ground_truth: Option<Shared<dyn GroundTruth>>,
     /// Counters of the primitives' actions, for evaluation.
     pub counters: Shared<PackingCounters>,
+    /// Where the primitives let objects go, in order: what the tree may decide from (the
+    /// counters are for evaluation).
+    pub placements: Shared<Vec<Placement>>,
+}
+
+impl Workcell {
+    /// The workcell of `scene` with the robot model, the arm and the cup: no cameras and no
+    /// ground truth yet, fresh counters and no placements.
+    pub fn new(
+        scene: Arc<Scene>,
+        robot: Arc<RobotModel>,
+        arm: Shared<dyn Arm>,
+        suction: Shared<dyn Suction>,
+    ) -> Workcell {
+        Workcell {
+            scene,
+            robot,
+            arm,
+            suction,
+            cameras: BTreeMap::new(),
+            ground_truth: None,
+            counters: Arc::new(Mutex::new(PackingCounters::default())),
+            placements: Arc::new(Mutex::new(Vec::new())),
+        }
+    }
+}
+
+/// An object let go at a target: the bin it was placed into and the target pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    /// The bin.
+    pub bin: String,
+    /// The target pose, `base_from_object`.
+    pub target: Pose,
 }
 
 /// How often each primitive acted in an episode (the paper's evaluation counts these).

@@ -2,7 +2,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use tightpack_workcell::hardware::{PackingCounters, Workcell};
+use tightpack_workcell::hardware::Workcell;
 use tightpack_workcell::scene::Scene;
 
 use crate::sim_arm::{SharedWorld, SimArm};
@@ -40,15 +40,16 @@ impl SimWorkcell {
     pub fn from_world(world: SimWorld) -> SimWorkcell {
         let scene = world.scene().clone();
         let seed = world.seed();
+        let robot = world.robot().clone();
         let world: SharedWorld = Arc::new(Mutex::new(world));
-        let workcell = Workcell {
+        let mut workcell = Workcell::new(
             scene,
-            arm: Arc::new(Mutex::new(SimArm::new(world.clone()))),
-            suction: Arc::new(Mutex::new(SimSuction::new(world.clone()))),
-            cameras: crate::render::sim_cameras(&world, seed),
-            ground_truth: Some(Arc::new(Mutex::new(SimGroundTruth::new(world.clone())))),
-            counters: Arc::new(Mutex::new(PackingCounters::default())),
-        };
+            robot,
+            Arc::new(Mutex::new(SimArm::new(world.clone()))),
+            Arc::new(Mutex::new(SimSuction::new(world.clone()))),
+        );
+        workcell.cameras = crate::render::sim_cameras(&world, seed);
+        workcell.ground_truth = Some(Arc::new(Mutex::new(SimGroundTruth::new(world.clone()))));
         SimWorkcell { world, workcell }
     }
 

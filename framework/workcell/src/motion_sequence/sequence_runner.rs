@@ -308,13 +308,12 @@ fn kind_of(error: &MotionError) -> FailureKind {
 
 #[cfg(test)]
 mod tests {
-    use std::collections::BTreeMap;
     use std::sync::{Arc, Mutex};
 
     use nalgebra::Vector3;
 
     use super::*;
-    use crate::hardware::{Arm, ForceGuard, PackingCounters, Suction, SuctionError};
+    use crate::hardware::{Arm, ForceGuard, Suction, SuctionError};
 
     /// An arm whose moves take `ticks` polls and end as scripted.
     struct ScriptedArm {
@@ -400,14 +399,13 @@ mod tests {
             stops: 0,
         }));
         let scene = crate::scene::Scene::default_embedded();
-        let workcell = Workcell {
-            scene: Arc::new(scene),
-            arm: arm.clone(),
-            suction: Arc::new(Mutex::new(Cup(false, graspable))),
-            cameras: BTreeMap::new(),
-            ground_truth: None,
-            counters: Arc::new(Mutex::new(PackingCounters::default())),
-        };
+        let robot = Arc::new(crate::robot::RobotModel::iiwa14().expect("the compiled-in URDF"));
+        let workcell = Workcell::new(
+            Arc::new(scene),
+            robot,
+            arm.clone(),
+            Arc::new(Mutex::new(Cup(false, graspable))),
+        );
         (workcell, arm)
     }
 

@@ -6,10 +6,11 @@ use std::sync::{Arc, Mutex};
 
 use tightpack_bt::{Executor, Registry, ScopeId, SimulatedClock, Status, Tree, TreeLoader};
 use tightpack_workcell::hardware::{
-    Arm, Camera, CameraError, ForceGuard, GroundTruth, MotionError, MotionStatus, PackingCounters,
-    Shared, Suction, SuctionError, TrueObject, Workcell,
+    Arm, Camera, CameraError, ForceGuard, GroundTruth, MotionError, MotionStatus, Shared, Suction,
+    SuctionError, TrueObject, Workcell,
 };
 use tightpack_workcell::nalgebra::Vector3;
+use tightpack_workcell::robot::RobotModel;
 use tightpack_workcell::{ObjectEstimate, PickPoint, Pose, RgbdFrame, TopFaceSegment};
 
 use crate::test_scene::{frame, pile, scene};
@@ -91,14 +92,16 @@ fn workcell(frame: Option<RgbdFrame>, truth: Vec<TrueObject>) -> Workcell {
     let tool = tightpack_workcell::pose::top_down_pose(Vector3::new(0.3, 0.0, 0.5), 0.0);
     let mut cameras: BTreeMap<String, Shared<dyn Camera>> = BTreeMap::new();
     cameras.insert("source_camera".into(), shared(PlayedCamera(frame)));
-    Workcell {
-        scene: Arc::new(scene),
-        arm: shared(StandingArm(tool)),
-        suction: shared(NoVacuum),
-        cameras,
-        ground_truth: Some(shared(FixedTruth(truth, None)) as Shared<dyn GroundTruth>),
-        counters: shared(PackingCounters::default()),
-    }
+    let robot = Arc::new(RobotModel::iiwa14().expect("the compiled-in URDF"));
+    let mut workcell = Workcell::new(
+        Arc::new(scene),
+        robot,
+        shared(StandingArm(tool)),
+        shared(NoVacuum),
+    );
+    workcell.cameras = cameras;
+    workcell.ground_truth = Some(shared(FixedTruth(truth, None)) as Shared<dyn GroundTruth>);
+    workcell
 }
 
 fn run(yaml: &str, workcell: Workcell) -> (Status, Tree) {
