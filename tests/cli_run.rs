@@ -34,9 +34,11 @@ fn issue_example_reports_failure_with_count_3() {
     );
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&result).unwrap()).unwrap();
+    // Three root ticks, one per attempt: the retry yields after each attempt that failed
+    // within the tick and is woken at once, so world time does not move (BehaviorTree.CPP 4).
     assert_eq!(
         json,
-        serde_json::json!({"status": "failure", "ticks": 1, "world_time_s": 0.0, "blackboard": {"count": 3}})
+        serde_json::json!({"status": "failure", "ticks": 3, "world_time_s": 0.0, "blackboard": {"count": 3}})
     );
 }
 

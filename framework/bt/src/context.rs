@@ -30,6 +30,8 @@ pub struct TickContext<'a> {
     pub(crate) nodes: &'a [NodeInfo],
     pub(crate) observer: Option<&'a mut dyn Observer>,
     pub(crate) errors: &'a mut Vec<RuntimeError>,
+    /// Set by [`TickContext::request_wake_up`]; read by the executor after the tick.
+    pub(crate) wake_up: &'a mut bool,
     pub(crate) now: Duration,
     pub(crate) tick: u64,
     /// The node being ticked (index into `nodes`).
@@ -51,6 +53,17 @@ impl<'a> TickContext<'a> {
     /// The tick number (1 for the first tick).
     pub fn tick_number(&self) -> u64 {
         self.tick
+    }
+
+    /// Asks for the tree to be ticked again at once, without waiting for the next period
+    /// (BehaviorTree.CPP's `emitWakeUpSignal`). A loop whose child finished a cycle within
+    /// the tick returns Running and asks for this, so the nodes above it (a
+    /// `ReactiveSequence`'s conditions) are re-checked between cycles while world time does
+    /// not move. [`crate::Executor`] honours it; [`crate::Tree::tick_once`] only records it
+    /// ([`crate::Tree::wake_up_requested`]).
+    #[inline]
+    pub fn request_wake_up(&mut self) {
+        *self.wake_up = true;
     }
 
     /// The resource of type `T` (an arm handle, a scene), or an error that names the type.

@@ -23,7 +23,8 @@ pub enum RunEnd {
 pub struct RunOutcome {
     /// The root's last status (Running if the run was cut short).
     pub status: Status,
-    /// How many ticks were executed.
+    /// How many times the root was ticked, the immediate re-ticks a node asked for
+    /// included.
     pub ticks: u64,
     /// World time at the last tick.
     pub world_time: Duration,
@@ -41,6 +42,10 @@ impl RunOutcome {
 /// Ticks the root at a set rate of world time (default 100 Hz), advancing a [`Clock`] by
 /// one period between ticks. With a [`crate::SimulatedClock`] a run takes as long as the CPU
 /// needs; with a hardware clock, real time.
+///
+/// A tick after which a node asked to be woken ([`crate::TickContext::request_wake_up`]:
+/// a loop that finished a cycle within the tick) is followed at once by the next, the clock
+/// left where it is, as BehaviorTree.CPP's `tickWhileRunning` does.
 #[derive(Clone, Debug)]
 pub struct Executor {
     period: Duration,
@@ -91,7 +96,8 @@ impl Executor {
     }
 
     /// Runs the tree until the root finishes, the tick limit is reached, or the halt flag is
-    /// raised. The clock advances between ticks, never after the last one.
+    /// raised. The clock advances between ticks (unless a node asked to be woken at once),
+    /// never after the last one.
     pub fn run(
         &self,
         tree: &mut Tree,
@@ -116,6 +122,9 @@ impl Executor {
             let status = tree.tick_once(ticks, clock.now(), reborrow(&mut observer));
             if status != Status::Running {
                 return Ok(self.outcome(status, ticks, clock, RunEnd::Finished));
+            }
+            if tree.wake_up_requested() {
+                continue;
             }
             if let Err(e) = clock.advance(self.period) {
                 tree.halt(ticks, clock.now(), reborrow(&mut observer));

@@ -28,6 +28,8 @@ pub struct Tree {
     pub(crate) blackboard: Blackboard,
     pub(crate) resources: Resources,
     pub(crate) errors: Vec<RuntimeError>,
+    /// Whether the last tick asked to be followed at once by another.
+    pub(crate) wake_up: bool,
 }
 
 impl Tree {
@@ -38,26 +40,31 @@ impl Tree {
             blackboard,
             resources: Resources::new(),
             errors: Vec::new(),
+            wake_up: false,
         }
     }
 
-    /// Ticks the root once at world time `now`; `tick` is the tick number (1-based).
+    /// Ticks the root exactly once at world time `now`; `tick` is the tick number (1-based).
     ///
     /// A root that finished in an earlier tick is reset first, so the tree starts over (as
     /// BehaviorTree.CPP resets the root after a completed tick); its final status stays
-    /// readable until then.
+    /// readable until then. Whether a node asked for the next tick to follow at once is
+    /// [`Tree::wake_up_requested`] (BehaviorTree.CPP's `tickExactlyOnce`; the
+    /// [`crate::Executor`] re-ticks at once, as `tickWhileRunning` does).
     pub fn tick_once(
         &mut self,
         tick: u64,
         now: Duration,
         observer: Option<&mut dyn Observer>,
     ) -> Status {
+        self.wake_up = false;
         let mut ctx = TickContext {
             blackboard: &mut self.blackboard,
             resources: &self.resources,
             nodes: &self.nodes,
             observer: observer.map(|o| o as &mut dyn Observer),
             errors: &mut self.errors,
+            wake_up: &mut self.wake_up,
             now,
             tick,
             node: 0,
@@ -77,11 +84,19 @@ impl Tree {
             nodes: &self.nodes,
             observer: observer.map(|o| o as &mut dyn Observer),
             errors: &mut self.errors,
+            wake_up: &mut self.wake_up,
             now,
             tick,
             node: 0,
         };
         halt_node(&mut self.root, &mut ctx);
+        self.wake_up = false;
+    }
+
+    /// Whether a node asked, during the last [`Tree::tick_once`], for the next tick to
+    /// follow at once ([`TickContext::request_wake_up`]).
+    pub fn wake_up_requested(&self) -> bool {
+        self.wake_up
     }
 
     /// The root's status.

@@ -30,6 +30,8 @@ Main:
 
 #[test]
 fn post_runs_on_every_attempt_issue_539() {
+    // gtest_postconditions.cpp Issue539. BehaviorTree.CPP 4.10: Failure after 5 root ticks
+    // (one per attempt), x = y = 5 (integers: `x += 1` on an integer entry stays one).
     let mut h = Harness::new(
         r#"
 Main:
@@ -41,7 +43,7 @@ Main:
           child: { AlwaysFailure: { _onFailure: "x += 1", _post: "y += 1" } }
 "#,
     );
-    assert_eq!(h.tick(), Status::Failure);
+    assert_eq!(h.run(), (Status::Failure, 5));
     assert_eq!((h.get::<i64>("x"), h.get::<i64>("y")), (5, 5));
 }
 

@@ -39,10 +39,43 @@ fn force_success_and_force_failure() {
 }
 
 #[test]
-fn repeat_runs_num_cycles_successes_in_one_tick_when_synchronous() {
+fn repeat_yields_after_each_synchronous_cycle() {
+    // gtest_decorator.cpp RepeatTest.RepeatTestA, built from a tree file (the factory gives
+    // every node the wake-up signal): BehaviorTree.CPP 4.10 returns Running after each cycle
+    // the child finished within the tick and is woken at once: 3 root ticks, 2 of them
+    // woken, no world time passing.
     let mut h = one("Repeat", "    num_cycles: 3\n", "StubCondition: { id: a }");
+    assert_eq!(h.tick(), Status::Running);
+    assert!(h.tree.wake_up_requested());
+    assert_eq!(h.tick(), Status::Running);
     assert_eq!(h.tick(), Status::Success);
+    assert!(!h.tree.wake_up_requested());
     assert_eq!(h.board.ticks("a"), 3);
+    assert_eq!(h.now(), std::time::Duration::ZERO);
+    // BehaviorTree.CPP's `tickOnce` re-ticks while woken: one call ends in Success.
+    let mut h = one("Repeat", "    num_cycles: 3\n", "StubCondition: { id: a }");
+    assert_eq!(h.tick_while_woken(), Status::Success);
+    assert_eq!((h.tick, h.board.ticks("a")), (3, 3));
+}
+
+#[test]
+fn nested_repeats_restart_a_child_that_had_been_running_within_the_tick() {
+    // gtest_decorator.cpp RepeatTest, nested: Repeat 2 of Repeat 3 of a synchronous child.
+    // BehaviorTree.CPP 4.10: 5 root ticks, the child ticked 6 times (the outer Repeat
+    // restarts the inner one within the tick it finished in, since it had been Running).
+    let mut h = Harness::new(
+        r#"
+Main:
+  Repeat:
+    num_cycles: 2
+    child:
+      Repeat:
+        num_cycles: 3
+        child: { StubCondition: { id: a } }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 5));
+    assert_eq!(h.board.ticks("a"), 6);
 }
 
 #[test]
@@ -53,14 +86,12 @@ fn repeat_with_an_asynchronous_child_spans_ticks() {
         "    num_cycles: 3\n",
         "StubAction: { id: a, running_ticks: 1 }",
     );
-    let mut ticks = 1;
-    while h.tick() == Status::Running {
-        ticks += 1;
-    }
+    // Each success of a child that had been Running restarts it within the same tick (no
+    // wake-up): R, (S,R), (S,R), S. BehaviorTree.CPP 4.10: 4 root ticks, none woken.
+    assert_eq!(h.run(), (Status::Success, 4));
     assert_eq!(h.status("Repeat"), Status::Success);
-    // Each success restarts the child within the same tick: R, (S,R), (S,R), S.
-    assert_eq!(ticks, 4);
     assert_eq!(h.board.counts("a").starts, 3);
+    assert_eq!(h.board.ticks("a"), 6);
 }
 
 #[test]
@@ -73,21 +104,20 @@ fn repeat_fails_at_the_first_failure() {
 
 #[test]
 fn retry_until_successful_stops_at_the_first_success() {
-    let mut h = one(
-        "RetryUntilSuccessful",
-        "    num_attempts: 5\n",
-        "StubCondition: { id: a }",
-    );
-    assert_eq!(h.tick(), Status::Success);
+    // gtest_decorator.cpp RetryTest.RetryTestA, from a tree file. BehaviorTree.CPP 4.10:
+    // success at once in 1 tick; 5 failures in 5 root ticks (4 woken); 2 failures and then a
+    // success in 3.
+    let retry = |child: &str| one("RetryUntilSuccessful", "    num_attempts: 5\n", child);
+    let mut h = retry("StubCondition: { id: a }");
+    assert_eq!(h.run(), (Status::Success, 1));
     assert_eq!(h.board.ticks("a"), 1);
-    let mut h = one(
-        "RetryUntilSuccessful",
-        "    num_attempts: 5\n",
-        "StubCondition: { id: a }",
-    );
-    h.board.set("a", Status::Failure);
-    assert_eq!(h.tick(), Status::Failure);
+    let mut h = retry("StubCondition: { id: a, result: failure }");
+    assert_eq!(h.run(), (Status::Failure, 5));
     assert_eq!(h.board.ticks("a"), 5);
+    assert_eq!(h.now(), std::time::Duration::ZERO);
+    let mut h = retry("StubCondition: { id: a, fail_first: 2 }");
+    assert_eq!(h.run(), (Status::Success, 3));
+    assert_eq!(h.board.ticks("a"), 3);
 }
 
 #[test]
@@ -120,8 +150,9 @@ Main:
           child: { StubCondition: { id: a } }
 "#,
     );
+    // BehaviorTree.CPP 4.10: Failure after 4 root ticks, the child ticked 4 times.
     h.board.set("a", Status::Failure);
-    assert_eq!(h.tick(), Status::Failure);
+    assert_eq!(h.run(), (Status::Failure, 4));
     assert_eq!(h.board.ticks("a"), 4);
 }
 

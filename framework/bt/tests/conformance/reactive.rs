@@ -85,3 +85,67 @@ Main:
     assert_eq!(h.board.ticks("b"), 0);
     assert_eq!(h.board.counts("act").starts, 3);
 }
+
+#[test]
+fn a_reactive_sequence_rechecks_its_condition_between_loop_cycles() {
+    // gtest_reactive.cpp, with a loop under the ReactiveSequence: each synchronous cycle of
+    // the Repeat (and each attempt of the RetryUntilSuccessful) ends the tick, so the
+    // condition before it is checked again. BehaviorTree.CPP 4.10: 3 root ticks and 3 checks
+    // for 3 cycles; 4 and 4 for 4 failed attempts (tries = 4).
+    let mut h = Harness::new(
+        r#"
+Main:
+  ReactiveSequence:
+    children:
+      - StubCondition: { id: check }
+      - Repeat:
+          num_cycles: 3
+          child: { Script: { code: "n := 1" } }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 3));
+    assert_eq!(h.board.ticks("check"), 3);
+    let mut h = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - Script: { code: "tries := 0" }
+      - ReactiveSequence:
+          children:
+            - StubCondition: { id: check }
+            - RetryUntilSuccessful:
+                num_attempts: 4
+                child:
+                  Sequence:
+                    children:
+                      - Script: { code: "tries += 1" }
+                      - AlwaysFailure
+"#,
+    );
+    assert_eq!(h.run(), (Status::Failure, 4));
+    assert_eq!(h.board.ticks("check"), 4);
+    assert_eq!(h.get::<i64>("tries"), 4);
+}
+
+#[test]
+fn a_condition_that_fails_between_cycles_stops_the_loop() {
+    // The reason for the wake-up: the ReactiveSequence's condition fails before the third
+    // cycle and halts the Repeat (BehaviorTree.CPP 4.10: Failure in 3 ticks, 2 cycles run).
+    let mut h = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - Script: { code: "n := 0" }
+      - ReactiveSequence:
+          children:
+            - ScriptCondition: { code: "n < 2" }
+            - Repeat:
+                num_cycles: 5
+                child: { Script: { code: "n += 1" } }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Failure, 3));
+    assert_eq!(h.get::<i64>("n"), 2);
+}

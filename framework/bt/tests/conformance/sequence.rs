@@ -6,6 +6,8 @@ use crate::stub::Harness;
 
 #[test]
 fn example_from_the_issue_fails_with_count_three() {
+    // trees/examples/retry.yaml. BehaviorTree.CPP 4.10: Failure after 3 root ticks (one per
+    // attempt), count = 3.
     let mut h = Harness::from_file_text(
         r#"
 main: Main
@@ -25,7 +27,7 @@ trees:
   Other: AlwaysSuccess
 "#,
     );
-    assert_eq!(h.tick(), Status::Failure);
+    assert_eq!(h.run(), (Status::Failure, 3));
     assert_eq!(h.get::<i64>("count"), 3);
 }
 
@@ -79,7 +81,41 @@ Main:
 
 #[test]
 fn sequence_with_memory_retries_the_failed_child_only() {
-    // SequenceWithMemoryTest: after a failure the next tick resumes at the failed child.
+    // gtest_sequence.cpp SimpleSequenceWithMemoryTest.ConditionTurnToFalse: after a failure
+    // the next run resumes at the failed child. BehaviorTree.CPP 4.10, two runs: Failure,
+    // Success in 3 root ticks (the yield after `a` is woken), `a` ticked once, `b` twice.
+    let mut h = Harness::new(
+        r#"
+Main:
+  SequenceWithMemory:
+    children:
+      - StubCondition: { id: a }
+      - StubCondition: { id: b, fail_first: 1 }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Failure, 2));
+    assert_eq!(h.run(), (Status::Success, 1));
+    assert_eq!(h.board.take_log(), ["a", "b", "b"]);
+    // A plain Sequence re-ticks `a`, and never yields: 2 root ticks for the two runs.
+    let mut plain = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - StubCondition: { id: a }
+      - StubCondition: { id: b, fail_first: 1 }
+"#,
+    );
+    assert_eq!(plain.run(), (Status::Failure, 1));
+    assert_eq!(plain.run(), (Status::Success, 1));
+    assert_eq!(plain.board.take_log(), ["a", "b", "a", "b"]);
+}
+
+#[test]
+fn sequence_with_memory_yields_between_synchronous_children() {
+    // gtest_sequence.cpp ComplexSequenceWithMemoryTest, with synchronous children: 3 root
+    // ticks in BehaviorTree.CPP 4.10 (2 woken). After a child that had been Running the next
+    // child follows within the tick: a running `a`, then `b` and `c`, takes 3 ticks.
     let mut h = Harness::new(
         r#"
 Main:
@@ -87,28 +123,26 @@ Main:
     children:
       - StubCondition: { id: a }
       - StubCondition: { id: b }
+      - StubCondition: { id: c }
 "#,
     );
-    h.board.set("b", Status::Failure);
-    assert_eq!(h.tick(), Status::Failure);
-    h.board.set("b", Status::Success);
-    assert_eq!(h.tick(), Status::Success);
-    assert_eq!((h.board.ticks("a"), h.board.ticks("b")), (1, 2));
-    // A plain Sequence would have re-ticked `a`.
-    let mut plain = Harness::new(
+    assert_eq!(h.run(), (Status::Success, 3));
+    let mut h = Harness::new(
         r#"
 Main:
-  Sequence:
+  SequenceWithMemory:
     children:
-      - StubCondition: { id: a }
+      - StubAction: { id: a, running_ticks: 1 }
       - StubCondition: { id: b }
+      - StubCondition: { id: c }
 "#,
     );
-    plain.board.set("b", Status::Failure);
-    assert_eq!(plain.tick(), Status::Failure);
-    plain.board.set("b", Status::Success);
-    assert_eq!(plain.tick(), Status::Success);
-    assert_eq!((plain.board.ticks("a"), plain.board.ticks("b")), (2, 2));
+    assert_eq!(h.tick(), Status::Running);
+    assert!(!h.tree.wake_up_requested());
+    assert_eq!(h.tick(), Status::Running); // a succeeds, b succeeds: yield
+    assert!(h.tree.wake_up_requested());
+    assert_eq!(h.tick(), Status::Success);
+    assert_eq!(h.board.take_log(), ["a", "a", "b", "c"]);
 }
 
 #[test]

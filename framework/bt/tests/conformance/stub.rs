@@ -1,8 +1,12 @@
 //! Scripted stub nodes with tick and halt counters, and a harness that ticks a YAML tree.
 //!
 //! `StubAction` runs for `running_ticks` ticks and then returns `result` (both overridable at
-//! run time through the [`Board`]); `StubCondition` returns whatever the board says for its
-//! `id` (Success by default). Counters live in the board, a resource of the tree.
+//! run time through the [`Board`]); `StubCondition` fails its first `fail_first` ticks, then
+//! returns `result` (Success by default) unless the board says otherwise for its `id`.
+//! Counters live in the board, a resource of the tree.
+//!
+//! The same stubs (same ports, same behaviour) were registered in a BehaviorTree.CPP 4.10
+//! build to measure the statuses, tick counts and blackboards these tests assert.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
@@ -128,19 +132,28 @@ impl StatefulAction for StubAction {
     }
 }
 
-/// A sync node returning the board's status for its id (Success by default).
+/// A sync node: Failure for its first `fail_first` ticks, then the board's status for its
+/// id, else `result` (Success by default).
 pub struct StubCondition {
     id: Input<String>,
+    result: Input<Status>,
+    fail_first: Input<i64>,
 }
 
 impl NodeSpec for StubCondition {
     const NAME: &'static str = "StubCondition";
     fn ports() -> Vec<Port> {
-        vec![Port::input::<String>("id")]
+        vec![
+            Port::input::<String>("id"),
+            Port::input::<Status>("result").default_value("success"),
+            Port::input::<i64>("fail_first").default_value("0"),
+        ]
     }
     fn build(ports: &mut PortBinder<'_>) -> Result<Self, BuildError> {
         Ok(StubCondition {
             id: ports.input("id")?,
+            result: ports.input("result")?,
+            fail_first: ports.input("fail_first")?,
         })
     }
 }
@@ -148,10 +161,16 @@ impl NodeSpec for StubCondition {
 impl SyncAction for StubCondition {
     fn tick(&mut self, ctx: &mut TickContext<'_>) -> Result<Status, NodeError> {
         let id = self.id.get(ctx)?;
+        let (fail_first, result) = (self.fail_first.get(ctx)?, self.result.get(ctx)?);
         Ok(board(ctx)?.with(|b| {
-            b.counts.entry(id.clone()).or_default().ticks += 1;
+            let counts = b.counts.entry(id.clone()).or_default();
+            counts.ticks += 1;
+            let ticks = i64::from(counts.ticks);
             b.log.push(id.clone());
-            b.results.get(&id).copied().unwrap_or(Status::Success)
+            if ticks <= fail_first {
+                return Status::Failure;
+            }
+            b.results.get(&id).copied().unwrap_or(result)
         }))
     }
 }
@@ -163,11 +182,13 @@ pub fn registry() -> Registry {
     registry
 }
 
-/// A tree ticked by hand at 100 Hz of world time.
+/// A tree ticked by hand at 100 Hz of world time, as [`tightpack_bt::Executor`] ticks it: a
+/// tick after which a node asked to be woken is followed by one at the same world time.
 pub struct Harness {
     pub tree: Tree,
     pub board: Board,
     pub tick: u64,
+    now: Duration,
 }
 
 impl Harness {
@@ -189,22 +210,47 @@ impl Harness {
             tree,
             board,
             tick: 0,
+            now: Duration::ZERO,
         }
     }
 
+    /// World time of the last tick.
     pub fn now(&self) -> Duration {
-        Duration::from_millis(10 * self.tick.saturating_sub(1))
+        self.now
     }
 
+    /// Ticks the root exactly once (BehaviorTree.CPP's `tickExactlyOnce`).
     pub fn tick(&mut self) -> Status {
+        if self.tick > 0 && !self.tree.wake_up_requested() {
+            self.now += Duration::from_millis(10);
+        }
         self.tick += 1;
-        let now = self.now();
-        self.tree.tick_once(self.tick, now, None)
+        self.tree.tick_once(self.tick, self.now, None)
+    }
+
+    /// Ticks again while a node asks to be woken (BehaviorTree.CPP's `tickOnce`).
+    pub fn tick_while_woken(&mut self) -> Status {
+        let mut status = self.tick();
+        while status == Status::Running && self.tree.wake_up_requested() {
+            status = self.tick();
+        }
+        status
+    }
+
+    /// Ticks until the root finishes (BehaviorTree.CPP's `tickWhileRunning`); returns the
+    /// status and how many root ticks this took.
+    pub fn run(&mut self) -> (Status, u64) {
+        let first = self.tick;
+        let mut status = self.tick();
+        while status == Status::Running {
+            assert!(self.tick - first < 100_000, "the tree never finished");
+            status = self.tick();
+        }
+        (status, self.tick - first)
     }
 
     pub fn halt(&mut self) {
-        let now = self.now();
-        self.tree.halt(self.tick, now, None);
+        self.tree.halt(self.tick, self.now, None);
     }
 
     pub fn status(&self, label: &str) -> Status {

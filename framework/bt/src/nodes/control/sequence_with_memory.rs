@@ -7,7 +7,11 @@ use crate::{Behavior, BuildError, Children, NodeSpec, PortBinder, Status, TickCo
 /// - **Success** when every child succeeded (all Skipped: Skipped).
 /// - **Failure** when a child fails; the children from the failed one on are reset, the
 ///   position is kept, so the next tick retries the failed child instead of starting over.
-/// - **Running** while the current child runs.
+/// - **Running** while the current child runs, and after a child that was started and
+///   succeeded within the tick when more children follow: the node then asks to be woken
+///   ([`crate::TickContext::request_wake_up`]), so the executor ticks again at once and the
+///   nodes above re-check their conditions between children (BehaviorTree.CPP 4). A child
+///   that ran for ticks and then succeeded is followed by the next within the same tick.
 ///
 /// # Halting
 /// Halts the children; the position is kept (BehaviorTree.CPP).
@@ -43,13 +47,20 @@ impl Behavior for SequenceWithMemory {
             self.skipped = 0;
         }
         while self.current < count {
+            let started_now = children.status(self.current) == Status::Idle;
             match children.tick(self.current, ctx) {
                 Status::Running => return Status::Running,
                 Status::Failure => {
                     children.halt_from(self.current, ctx);
                     return Status::Failure;
                 }
-                Status::Success => self.current += 1,
+                Status::Success => {
+                    self.current += 1;
+                    if started_now && self.current < count {
+                        ctx.request_wake_up();
+                        return Status::Running;
+                    }
+                }
                 Status::Skipped => {
                     self.current += 1;
                     self.skipped += 1;

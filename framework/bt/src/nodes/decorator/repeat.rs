@@ -4,12 +4,16 @@ use crate::{
     Behavior, BuildError, Children, Input, NodeSpec, Port, PortBinder, Status, TickContext,
 };
 
-/// Ticks the child again each time it succeeds, within the same tick when it finishes at
-/// once.
+/// Ticks the child again each time it succeeds.
 ///
 /// - **Success** after `num_cycles` successes (`-1`: repeat forever).
 /// - **Failure** as soon as the child fails (the count restarts).
-/// - **Running** while the child runs. **Skipped** if the child is skipped.
+/// - **Running** while the child runs, and after a cycle the child finished within one tick
+///   (it was started and succeeded in the same tick): the Repeat then asks to be woken
+///   ([`crate::TickContext::request_wake_up`]), so the executor ticks again at once and the
+///   nodes above re-check their conditions between cycles (BehaviorTree.CPP 4). A child that
+///   ran for ticks and then succeeded is restarted within the same tick.
+/// - **Skipped** if the child is skipped (the count is kept).
 ///
 /// # Halting
 /// Halts the child and restarts the count.
@@ -56,10 +60,16 @@ impl Behavior for Repeat {
             }
         };
         while self.count < cycles || cycles == -1 {
+            let started_now = children.status(0) == Status::Idle;
             match children.tick(0, ctx) {
                 Status::Success => {
                     self.count += 1;
                     children.halt_all(ctx);
+                    let again = self.count < cycles || cycles == -1;
+                    if started_now && again {
+                        ctx.request_wake_up();
+                        return Status::Running;
+                    }
                 }
                 Status::Failure => {
                     self.count = 0;

@@ -4,11 +4,16 @@ use crate::{
     Behavior, BuildError, Children, Input, NodeSpec, Port, PortBinder, Status, TickContext,
 };
 
-/// Ticks the child again each time it fails, within the same tick when it fails at once.
+/// Ticks the child again each time it fails.
 ///
 /// - **Success** as soon as the child succeeds.
 /// - **Failure** after `num_attempts` failures (`-1`: retry forever).
-/// - **Running** while the child runs. **Skipped** if the child is skipped.
+/// - **Running** while the child runs, and after an attempt the child failed within one tick
+///   (started and failed in the same tick): the decorator then asks to be woken
+///   ([`crate::TickContext::request_wake_up`]), so the executor ticks again at once and the
+///   nodes above re-check their conditions between attempts (BehaviorTree.CPP 4). A child
+///   that ran for ticks and then failed is retried within the same tick.
+/// - **Skipped** if the child is skipped.
 ///
 /// # Halting
 /// Halts the child and restarts the count.
@@ -56,6 +61,7 @@ impl Behavior for RetryUntilSuccessful {
             }
         };
         while self.tries < attempts || attempts == -1 {
+            let started_now = children.status(0) == Status::Idle;
             match children.tick(0, ctx) {
                 Status::Success => {
                     self.tries = 0;
@@ -69,6 +75,10 @@ impl Behavior for RetryUntilSuccessful {
                         attempts = n;
                     }
                     children.halt_all(ctx);
+                    if started_now && (self.tries < attempts || attempts == -1) {
+                        ctx.request_wake_up();
+                        return Status::Running;
+                    }
                 }
                 Status::Running => return Status::Running,
                 Status::Skipped => {
