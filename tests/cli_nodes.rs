@@ -48,6 +48,17 @@ fn nodes_json_lists_every_builtin_with_ports() {
         "ScriptCondition",
         "Sleep",
         "SubTree",
+        "AsyncSequence",
+        "AsyncFallback",
+        "TryCatch",
+        "LoopInt",
+        "LoopDouble",
+        "LoopString",
+        "LoopBool",
+        "UnsetBlackboard",
+        "WasEntryUpdated",
+        "SkipUnlessUpdated",
+        "WaitValueUpdate",
     ] {
         assert!(
             names.contains(&expected),
@@ -99,4 +110,7 @@ fn schema_describes_nodes_and_their_ports() {
     );
     assert!(retry["properties"]["child"].is_object());
     assert_eq!(retry["additionalProperties"], false);
+    let try_catch = &schema["definitions"]["node_TryCatch"];
+    assert!(try_catch["properties"]["children"].is_object());
+    assert!(try_catch["properties"]["catch_on_halt"].is_object());
 }

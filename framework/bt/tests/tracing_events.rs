@@ -13,6 +13,8 @@ use tracing::{Event, Metadata, Subscriber};
 #[path = "conformance/stub.rs"]
 #[allow(dead_code)]
 mod stub;
+#[path = "conformance/typed_stubs.rs"]
+mod typed_stubs;
 
 use stub::Harness;
 

@@ -27,6 +27,15 @@ struct Entry {
     type_name: &'static str,
     /// Converts a string written into the entry to its declared type.
     parse: Option<TextParser>,
+    /// How many times the entry was written since it was created (BehaviorTree.CPP's
+    /// `sequence_id`): what `WasEntryUpdated` and its decorators compare.
+    sequence: u64,
+    /// `false` once `UnsetBlackboard` removed it (its slot stays, for the ports bound to it);
+    /// the next write creates it again.
+    present: bool,
+    /// Whether a port declared the type (a type only written into the entry is forgotten
+    /// when the entry is removed).
+    declared: bool,
 }
 
 /// Parses text into a value of an entry's declared type.
@@ -141,6 +150,7 @@ impl Blackboard {
         if entry.kind == ValueKind::Any {
             entry.kind = kind;
             entry.type_name = type_name;
+            entry.declared = kind != ValueKind::Any;
         } else if !entry.kind.compatible(kind) {
             return Err(format!(
                 "blackboard entry `{}` is {}, not {}",
@@ -176,6 +186,9 @@ impl Blackboard {
             kind: ValueKind::Any,
             type_name: "any",
             parse: None,
+            sequence: 0,
+            present: true,
+            declared: false,
         });
         let scope = if (scope.0 as usize) < self.scopes.len() {
             scope
@@ -246,6 +259,8 @@ impl Blackboard {
             ));
         }
         entry.value = value;
+        entry.sequence += 1;
+        entry.present = true;
         Ok(())
     }
 
@@ -329,6 +344,9 @@ impl Blackboard {
             kind: ValueKind::Any,
             type_name: "any",
             parse: None,
+            sequence: 1,
+            present: true,
+            declared: false,
         });
         if let Some(s) = self.scopes.get_mut(scope.0 as usize) {
             s.entries.insert(key.to_string(), slot);
@@ -352,8 +370,61 @@ impl Blackboard {
         out
     }
 
-    /// Creates an entry in `scope` if it does not exist (script `:=`), following remapping.
+    /// Creates an entry in `scope` if it does not exist (script `:=`), following remapping;
+    /// an entry removed by [`Blackboard::unset`] is created again.
     pub(crate) fn create(&mut self, scope: ScopeId, key: &str) -> SlotId {
-        self.find_or_create(scope, key)
+        let slot = self.find_or_create(scope, key);
+        if let Some(entry) = self.entries.get_mut(slot.0 as usize)
+            && !entry.present
+        {
+            entry.present = true;
+        }
+        slot
+    }
+
+    /// An existing entry: as [`Blackboard::find`], but `None` for an entry that was removed
+    /// (what scripts and `WasEntryUpdated` see).
+    pub fn find_present(&self, scope: ScopeId, key: &str) -> Option<SlotId> {
+        self.find(scope, key).filter(|slot| self.is_present(*slot))
+    }
+
+    /// Whether the entry exists (it was not removed by [`Blackboard::unset`]).
+    pub fn is_present(&self, slot: SlotId) -> bool {
+        self.entries.get(slot.0 as usize).is_some_and(|e| e.present)
+    }
+
+    /// How many times the entry was written since it was created (BehaviorTree.CPP's
+    /// `sequence_id`; 0 for an entry declared by a port and never written, or removed).
+    pub fn sequence(&self, slot: SlotId) -> u64 {
+        self.entries.get(slot.0 as usize).map_or(0, |e| e.sequence)
+    }
+
+    /// Removes `key` from `scope`'s own entries (BehaviorTree.CPP's `Blackboard::unset`:
+    /// an entry reached through a SubTree's remapping is left alone). Ports bound to it read
+    /// it as having no value; the next write creates it again. `false` if there was no such
+    /// entry.
+    pub fn unset(&mut self, scope: ScopeId, key: &str) -> bool {
+        let Some(slot) = self
+            .scopes
+            .get(scope.0 as usize)
+            .and_then(|s| s.entries.get(key))
+            .copied()
+        else {
+            return false;
+        };
+        let Some(entry) = self.entries.get_mut(slot.0 as usize) else {
+            return false;
+        };
+        if entry.key != key || !entry.present {
+            return false;
+        }
+        entry.value = Value::Empty;
+        entry.sequence = 0;
+        entry.present = false;
+        if !entry.declared {
+            entry.kind = ValueKind::Any;
+            entry.type_name = "any";
+        }
+        true
     }
 }

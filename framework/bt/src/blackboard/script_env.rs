@@ -31,13 +31,13 @@ pub(crate) fn to_script_value(value: &Value) -> Option<ScriptValue> {
 
 impl ScriptEnv for BlackboardEnv<'_> {
     fn get(&self, name: &str) -> Option<ScriptValue> {
-        let slot = self.blackboard.find(self.scope, name)?;
+        let slot = self.blackboard.find_present(self.scope, name)?;
         // A non-scalar entry exists but scripts cannot use it: show it as uninitialised.
         Some(to_script_value(self.blackboard.value(slot)).unwrap_or(ScriptValue::Empty))
     }
 
     fn assign(&mut self, name: &str, value: ScriptValue, create: bool) -> Result<(), String> {
-        let slot = match self.blackboard.find(self.scope, name) {
+        let slot = match self.blackboard.find_present(self.scope, name) {
             Some(slot) => slot,
             None if create => self.blackboard.create(self.scope, name),
             None => {

@@ -65,6 +65,7 @@ pub(crate) fn check_node(
     let before = errors.len();
     check_attributes(ast, model, file, trees, errors);
     check_children(ast, model, file, errors);
+    check_reactive_children(ast, file, errors);
     if errors.len() > before {
         ast.valid = false;
     }
@@ -299,6 +300,26 @@ fn check_children(
                     String::new()
                 }
             ),
+        ));
+    }
+}
+
+/// BehaviorTree.CPP refuses a `ReactiveSequence` with more than one `AsyncSequence` child:
+/// the two would take turns halting each other.
+fn check_reactive_children(ast: &NodeAst, file: &FileContext<'_>, errors: &mut Vec<Diagnostic>) {
+    if ast.type_name != "ReactiveSequence" {
+        return;
+    }
+    let mut asynchronous = ast
+        .children
+        .iter()
+        .filter(|c| c.type_name == "AsyncSequence");
+    if let (Some(_), Some(second)) = (asynchronous.next(), asynchronous.next()) {
+        errors.push(Diagnostic::new(
+            file.display,
+            second.position,
+            "a `ReactiveSequence` takes at most one `AsyncSequence` child (as in BehaviorTree.CPP): \
+             the reactive node would halt one whenever the other runs; use a `Sequence` here",
         ));
     }
 }

@@ -179,6 +179,7 @@ pub fn registry() -> Registry {
     let mut registry = Registry::with_builtins();
     registry.register_stateful_action::<StubAction>();
     registry.register_sync_action::<StubCondition>();
+    crate::typed_stubs::register(&mut registry);
     registry
 }
 

@@ -16,8 +16,11 @@ use crate::{Behavior, BuildError, Children, NodeSpec, PortBinder, Status, TickCo
 /// Fallback:
 ///   children: [PickFromTop, ToppleThenPick]
 /// ```
+///
+/// `Fallback<true>` is [`super::AsyncFallback`]: it also yields after each child that
+/// failed within the tick.
 #[derive(Default)]
-pub struct Fallback {
+pub struct Fallback<const ASYNC: bool = false> {
     current: usize,
     skipped: usize,
 }
@@ -31,7 +34,7 @@ impl NodeSpec for Fallback {
     }
 }
 
-impl Behavior for Fallback {
+impl<const ASYNC: bool> Behavior for Fallback<ASYNC> {
     fn tick(
         &mut self,
         prior: Status,
@@ -43,6 +46,7 @@ impl Behavior for Fallback {
             self.skipped = 0;
         }
         while self.current < count {
+            let started_now = children.status(self.current) == Status::Idle;
             match children.tick(self.current, ctx) {
                 Status::Running => return Status::Running,
                 Status::Success => {
@@ -50,7 +54,14 @@ impl Behavior for Fallback {
                     self.current = 0;
                     return Status::Success;
                 }
-                Status::Failure => self.current += 1,
+                Status::Failure => {
+                    self.current += 1;
+                    // AsyncFallback: hand control back between children (BehaviorTree.CPP).
+                    if ASYNC && started_now && self.current < count {
+                        ctx.request_wake_up();
+                        return Status::Running;
+                    }
+                }
                 Status::Skipped => {
                     self.current += 1;
                     self.skipped += 1;

@@ -18,8 +18,11 @@ use crate::{Behavior, BuildError, Children, NodeSpec, PortBinder, Status, TickCo
 /// Sequence:
 ///   children: [OpenGripper, MoveToPick, CloseGripper]
 /// ```
+///
+/// `Sequence<true>` is [`super::AsyncSequence`]: it also yields after each child that
+/// finished within the tick.
 #[derive(Default)]
-pub struct Sequence {
+pub struct Sequence<const ASYNC: bool = false> {
     current: usize,
     skipped: usize,
 }
@@ -33,7 +36,7 @@ impl NodeSpec for Sequence {
     }
 }
 
-impl Behavior for Sequence {
+impl<const ASYNC: bool> Behavior for Sequence<ASYNC> {
     fn tick(
         &mut self,
         prior: Status,
@@ -45,6 +48,7 @@ impl Behavior for Sequence {
             self.skipped = 0;
         }
         while self.current < count {
+            let started_now = children.status(self.current) == Status::Idle;
             match children.tick(self.current, ctx) {
                 Status::Running => return Status::Running,
                 Status::Failure => {
@@ -52,7 +56,14 @@ impl Behavior for Sequence {
                     self.current = 0;
                     return Status::Failure;
                 }
-                Status::Success => self.current += 1,
+                Status::Success => {
+                    self.current += 1;
+                    // AsyncSequence: hand control back between children (BehaviorTree.CPP).
+                    if ASYNC && started_now && self.current < count {
+                        ctx.request_wake_up();
+                        return Status::Running;
+                    }
+                }
                 Status::Skipped => {
                     self.current += 1;
                     self.skipped += 1;
