@@ -74,9 +74,10 @@ fn sleep_advances_world_time_not_wall_time() {
         (json["world_time_s"].as_f64().unwrap() - 5.0).abs() < 1e-9,
         "{json}"
     );
+    // A script's `true` is the number 1.0, as in BehaviorTree.CPP.
     assert_eq!(
         json["blackboard"],
-        serde_json::json!({"done": true, "label": "ok", "ratio": 0.5})
+        serde_json::json!({"done": 1.0, "label": "ok", "ratio": 0.5})
     );
 }
 

@@ -181,7 +181,9 @@ fn v4_fails_cleanly_when_no_object_shows_a_valid_face() {
     // Nothing was picked: the failure is declared at selection.
     assert_eq!((r.metrics.picks, r.metrics.transferred), (0, 0));
     assert_eq!(r.blackboard["needs_topple"], serde_json::json!(true));
-    assert_eq!(r.blackboard["no_valid_face"], serde_json::json!(true));
+    // Set by the script `no_valid_face = true`: a script's `true` is the number 1.0, as in
+    // BehaviorTree.CPP.
+    assert_eq!(r.blackboard["no_valid_face"], serde_json::json!(1.0));
 }
 
 /// The multi-layer demonstration: V1 fills a 2 x 2 bin twice over, the upper layer on the

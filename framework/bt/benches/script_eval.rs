@@ -11,7 +11,7 @@ use tightpack_bt::{Script, ScriptValue};
 fn environment() -> HashMap<String, ScriptValue> {
     HashMap::from([
         ("count".to_owned(), ScriptValue::Int(1)),
-        ("ready".to_owned(), ScriptValue::Bool(true)),
+        ("ready".to_owned(), ScriptValue::Int(1)),
         ("force".to_owned(), ScriptValue::Double(12.5)),
         ("state".to_owned(), ScriptValue::Str("pushing".to_owned())),
     ])

@@ -1,12 +1,14 @@
 //! The script language against BehaviorTree.CPP's `tests/script_parser_test.cpp` scenarios
-//! (same scripts, same expected values), then tightpack's own rules: exact error offsets and
-//! messages, the int/double split, assignment conversions, truthiness and depth limits.
+//! (same scripts, and the value types BehaviorTree.CPP 4.10 gives them: integer literals and
+//! entries are integers, every computed number is a double), then tightpack's own rules:
+//! exact error offsets and messages, assignment conversions, conditions and depth limits.
 
 // `3.14` is BehaviorTree.CPP's test literal, not an approximation of pi.
 #![allow(clippy::approx_constant)]
 
 use std::collections::HashMap;
 
+use tightpack_bt::script::{AssignMode, EntryState, Stored, assignment};
 use tightpack_bt::{Script, ScriptEnv, ScriptError, ScriptValue};
 
 type Map = HashMap<String, ScriptValue>;
@@ -33,6 +35,10 @@ fn text(v: &str) -> ScriptValue {
     ScriptValue::Str(v.to_owned())
 }
 
+/// What comparisons, logic and `true` give: the doubles 1.0 and 0.0.
+const TRUE: ScriptValue = ScriptValue::Double(1.0);
+const FALSE: ScriptValue = ScriptValue::Double(0.0);
+
 /// A map environment with registered enums, as BehaviorTree.CPP's `Environment::enums`.
 struct EnumEnv {
     vars: Map,
@@ -43,8 +49,25 @@ impl ScriptEnv for EnumEnv {
     fn get(&self, name: &str) -> Option<ScriptValue> {
         self.vars.get(name).cloned()
     }
-    fn assign(&mut self, name: &str, value: ScriptValue, create: bool) -> Result<(), String> {
-        ScriptEnv::assign(&mut self.vars, name, value, create)
+    fn assign(
+        &mut self,
+        name: &str,
+        value: ScriptValue,
+        mode: AssignMode,
+    ) -> Result<ScriptValue, String> {
+        // As the map does, with the enums for strings assigned to numbers.
+        let current = self.vars.get(name).cloned().unwrap_or(ScriptValue::Empty);
+        let entry = EntryState {
+            current: &current,
+            typed: false,
+            converts_strings: false,
+        };
+        let stored = match assignment(mode, entry, value, &|n| self.enum_value(n))? {
+            Stored::Value(v) => v,
+            Stored::Converted(text) => ScriptValue::Str(text),
+        };
+        self.vars.insert(name.to_owned(), stored.clone());
+        Ok(stored)
     }
     fn enum_value(&self, name: &str) -> Option<i64> {
         self.enums.get(name).copied()
@@ -57,7 +80,8 @@ impl ScriptEnv for EnumEnv {
 fn any_types() {
     let mut env = Map::new();
     assert_eq!(ok(&mut env, "628"), ScriptValue::Int(628));
-    assert_eq!(ok(&mut env, "-628"), ScriptValue::Int(-628));
+    // `-628` is the integer 628 negated: a computed number, a double.
+    assert_eq!(ok(&mut env, "-628"), ScriptValue::Double(-628.0));
     assert_eq!(ok(&mut env, "0x100"), ScriptValue::Int(256));
     assert_eq!(ok(&mut env, "0X100"), ScriptValue::Int(256));
     assert_eq!(ok(&mut env, "3.14"), ScriptValue::Double(3.14));
@@ -67,8 +91,9 @@ fn any_types() {
     assert_eq!(ok(&mut env, "3e2"), ScriptValue::Double(300.0));
     assert_eq!(ok(&mut env, "3e-2"), ScriptValue::Double(0.03));
     assert_eq!(ok(&mut env, "'hello world '"), text("hello world "));
-    assert_eq!(ok(&mut env, "true").as_i64(), Some(1));
-    assert_eq!(ok(&mut env, "false").as_i64(), Some(0));
+    // `true` and `false` are the doubles 1.0 and 0.0.
+    assert_eq!(ok(&mut env, "true"), ScriptValue::Double(1.0));
+    assert_eq!(ok(&mut env, "false"), ScriptValue::Double(0.0));
 }
 
 #[test]
@@ -112,7 +137,8 @@ fn equations() {
     assert_eq!(env["x"], ScriptValue::Int(3));
     assert_eq!(env["y"], ScriptValue::Int(5));
 
-    assert_eq!(num(&mut env, "x+=1"), 4.0);
+    // `x += 1` computes the double 4.0 and copies it into the integer entry.
+    assert_eq!(ok(&mut env, "x+=1"), ScriptValue::Int(4));
     assert_eq!(env["x"], ScriptValue::Int(4));
     assert_eq!(num(&mut env, "x += 1"), 5.0);
     assert_eq!(num(&mut env, "x-=1"), 4.0);
@@ -120,24 +146,21 @@ fn equations() {
     assert_eq!(env["x"], ScriptValue::Int(3));
     assert_eq!(num(&mut env, "x*=2"), 6.0);
     assert_eq!(env["x"], ScriptValue::Int(6));
-    assert_eq!(num(&mut env, "-x"), -6.0);
+    assert_eq!(ok(&mut env, "-x"), ScriptValue::Double(-6.0));
     // 6 / 2 is the double 3.0, stored back into the integer entry as 3.
     assert_eq!(ok(&mut env, "x/=2"), ScriptValue::Int(3));
     assert_eq!(env["x"], ScriptValue::Int(3));
 
     assert_eq!(num(&mut env, "y"), 5.0);
     assert_eq!(ok(&mut env, "y/2"), ScriptValue::Double(2.5));
-    assert_eq!(num(&mut env, "y*2"), 10.0);
-    assert_eq!(num(&mut env, "y-x"), 2.0);
-    assert_eq!(ok(&mut env, "y & x"), ScriptValue::Int(5 & 3));
-    assert_eq!(ok(&mut env, "y | x"), ScriptValue::Int(5 | 3));
-    assert_eq!(ok(&mut env, "y ^ x"), ScriptValue::Int(5 ^ 3));
+    assert_eq!(ok(&mut env, "y*2"), ScriptValue::Double(10.0));
+    assert_eq!(ok(&mut env, "y-x"), ScriptValue::Double(2.0));
+    assert_eq!(ok(&mut env, "y & x"), ScriptValue::Double((5 & 3) as f64));
+    assert_eq!(ok(&mut env, "y | x"), ScriptValue::Double((5 | 3) as f64));
+    assert_eq!(ok(&mut env, "y ^ x"), ScriptValue::Double((5 ^ 3) as f64));
     let e = run(&mut env, "y ^ 5.1").expect_err("non-integer bitwise operand");
     assert_eq!(e.offset, 2);
-    assert_eq!(
-        e.message,
-        "bitwise `^` needs integer operands, got 5 and 5.1"
-    );
+    assert_eq!(e.message, "bitwise `^` needs whole numbers, got 5 and 5.1");
 
     assert_eq!(
         ok(&mut env, "A:='hello'; B:=' '; C:='world'; A+B+C"),
@@ -158,7 +181,7 @@ fn equations() {
     assert_eq!(env["B"], text(" center "));
     assert_eq!(env["C"], text("left    "));
 
-    // An entry can't change its type once created.
+    // A number entry takes no text that isn't a number, a text entry no number.
     assert!(run(&mut env, "x=A").is_err());
     assert!(run(&mut env, "x='msg'").is_err());
     assert!(run(&mut env, "A=1.0").is_err());
@@ -175,60 +198,42 @@ fn equations() {
     assert_eq!(env.len(), before, "`=` must not create an entry");
 
     // Comparisons.
-    assert_eq!(ok(&mut env, "x < y"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "y > x"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "y != x"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "y == x"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, " 'hello' == 'hello'"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, " 'hello' != 'world'"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, " 'hello' < 'world'"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, " 'hello' > 'world'"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "x > y"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "y < x"), ScriptValue::Bool(false));
+    assert_eq!(ok(&mut env, "x < y"), TRUE);
+    assert_eq!(ok(&mut env, "y > x"), TRUE);
+    assert_eq!(ok(&mut env, "y != x"), TRUE);
+    assert_eq!(ok(&mut env, "y == x"), FALSE);
+    assert_eq!(ok(&mut env, " 'hello' == 'hello'"), TRUE);
+    assert_eq!(ok(&mut env, " 'hello' != 'world'"), TRUE);
+    assert_eq!(ok(&mut env, " 'hello' < 'world'"), TRUE);
+    assert_eq!(ok(&mut env, " 'hello' > 'world'"), FALSE);
+    assert_eq!(ok(&mut env, "x > y"), FALSE);
+    assert_eq!(ok(&mut env, "y < x"), FALSE);
 
     assert_eq!(ok(&mut env, "y == x ? 'T' : 'F'"), text("F"));
     assert_eq!(ok(&mut env, "y != x ? 'T' : 'F'"), text("T"));
-    assert_eq!(ok(&mut env, "y == 5"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "x == 3"), ScriptValue::Bool(true));
+    assert_eq!(ok(&mut env, "y == 5"), TRUE);
+    assert_eq!(ok(&mut env, "x == 3"), TRUE);
 
-    assert_eq!(ok(&mut env, " true "), ScriptValue::Bool(true));
+    assert_eq!(ok(&mut env, " true "), TRUE);
     assert_eq!(ok(&mut env, " 'true' "), text("true"));
 
     ok(&mut env, "v1:= true; v2:= false");
-    assert_eq!(env["v1"], ScriptValue::Bool(true));
-    assert_eq!(env["v2"], ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, " v2 = true "), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, " v2 = !false "), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, " v2 = !v2 "), ScriptValue::Bool(false));
+    assert_eq!(env["v1"], TRUE);
+    assert_eq!(env["v2"], FALSE);
+    assert_eq!(ok(&mut env, " v2 = true "), TRUE);
+    assert_eq!(ok(&mut env, " v2 = !false "), TRUE);
+    assert_eq!(ok(&mut env, " v2 = !v2 "), FALSE);
 
-    assert_eq!(ok(&mut env, "v1 && v2"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "v1 || v2"), ScriptValue::Bool(true));
-    assert_eq!(
-        ok(&mut env, "(y == x) && (x == 3)"),
-        ScriptValue::Bool(false)
-    );
-    assert_eq!(
-        ok(&mut env, "(y == x) || (x == 3)"),
-        ScriptValue::Bool(true)
-    );
-    assert_eq!(
-        ok(&mut env, " y == x  &&  x == 3 "),
-        ScriptValue::Bool(false)
-    );
-    assert_eq!(
-        ok(&mut env, " y == x  ||  x == 3 "),
-        ScriptValue::Bool(true)
-    );
+    assert_eq!(ok(&mut env, "v1 && v2"), FALSE);
+    assert_eq!(ok(&mut env, "v1 || v2"), TRUE);
+    assert_eq!(ok(&mut env, "(y == x) && (x == 3)"), FALSE);
+    assert_eq!(ok(&mut env, "(y == x) || (x == 3)"), TRUE);
+    assert_eq!(ok(&mut env, " y == x  &&  x == 3 "), FALSE);
+    assert_eq!(ok(&mut env, " y == x  ||  x == 3 "), TRUE);
 
     // A string compared with a number is read as a number.
-    assert_eq!(
-        ok(&mut env, " par1:='3'; par2:=3; par1==par2"),
-        ScriptValue::Bool(true)
-    );
-    assert_eq!(
-        ok(&mut env, " par1:='3'; par2:=4; par1!=par2"),
-        ScriptValue::Bool(true)
-    );
+    assert_eq!(ok(&mut env, " par1:='3'; par2:=3; par1==par2"), TRUE);
+    assert_eq!(ok(&mut env, " par1:='3'; par2:=4; par1!=par2"), TRUE);
 }
 
 #[test]
@@ -265,24 +270,25 @@ fn enums_basic() {
     ok(&mut env, "A:=RED");
     ok(&mut env, "B:=RED");
     ok(&mut env, "C:=BLUE");
-    assert_eq!(ok(&mut env, "A==B"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "A!=C"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "A"), ScriptValue::Int(1));
-    assert_eq!(ok(&mut env, "B"), ScriptValue::Int(1));
-    assert_eq!(ok(&mut env, "C"), ScriptValue::Int(3));
+    assert_eq!(ok(&mut env, "A==B"), TRUE);
+    assert_eq!(ok(&mut env, "A!=C"), TRUE);
+    // An enum name reads as a double.
+    assert_eq!(ok(&mut env, "A"), ScriptValue::Double(1.0));
+    assert_eq!(ok(&mut env, "B"), ScriptValue::Double(1.0));
+    assert_eq!(ok(&mut env, "C"), ScriptValue::Double(3.0));
 }
 
 #[test]
 fn enum_names_in_strings_and_shadowing() {
     let mut env = color_env();
     // A string compared with a number may name an enum.
-    assert_eq!(ok(&mut env, "'BLUE' == 3"), ScriptValue::Bool(true));
-    // A string assigned to a number entry may name an enum.
+    assert_eq!(ok(&mut env, "'BLUE' == 3"), TRUE);
+    // A string assigned to a number entry may name an enum (the entry then holds a double).
     ok(&mut env, "c := 0; c = 'GREEN'");
-    assert_eq!(env.vars["c"], ScriptValue::Int(5));
+    assert_eq!(env.vars["c"], ScriptValue::Double(5.0));
     // Enum names shadow variables of the same name.
     env.vars.insert("RED".to_owned(), ScriptValue::Int(99));
-    assert_eq!(ok(&mut env, "RED"), ScriptValue::Int(1));
+    assert_eq!(ok(&mut env, "RED"), ScriptValue::Double(1.0));
 }
 
 #[test]
@@ -323,11 +329,11 @@ fn validate_script_large_error_issue_923() {
 #[test]
 fn compare_with_negative_number_issue_832() {
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "A:=0; A!=-1"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "A:=-1; A!=-1"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "A:=0; A==-1"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "A:=0; A>-1"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "A:=0; A<-1"), ScriptValue::Bool(false));
+    assert_eq!(ok(&mut env, "A:=0; A!=-1"), TRUE);
+    assert_eq!(ok(&mut env, "A:=-1; A!=-1"), FALSE);
+    assert_eq!(ok(&mut env, "A:=0; A==-1"), FALSE);
+    assert_eq!(ok(&mut env, "A:=0; A>-1"), TRUE);
+    assert_eq!(ok(&mut env, "A:=0; A<-1"), FALSE);
     assert!(Script::parse("A:=0; A!=-1").is_ok());
     assert!(Script::parse("A:=0; A>-1").is_ok());
     // `_failureIf="A!=-1"` after `A:=0` triggers.
@@ -361,7 +367,8 @@ fn tokenizer_edge_cases() {
     }
     let mut env = Map::new();
     assert_eq!(ok(&mut env, "A:='65'; B:='66'; A..B"), text("6566"));
-    assert_eq!(ok(&mut env, "65..66"), text("6566"));
+    // `65..66` is `65 .. 66`: two numbers, which `..` does not join.
+    assert_eq!(ok(&mut env, "65..66"), ScriptValue::Empty);
     for src in ["", "   ", "\t\n\r"] {
         let e = Script::parse(src).expect_err("empty");
         assert_eq!(
@@ -383,41 +390,39 @@ fn chained_comparisons() {
         ("1 <= 2 <= 3", true),
         ("3 >= 2 >= 1", true),
     ] {
-        assert_eq!(ok(&mut env, src), ScriptValue::Bool(expected), "{src}");
+        assert_eq!(
+            ok(&mut env, src),
+            if expected { TRUE } else { FALSE },
+            "{src}"
+        );
     }
     // The chain stops at the first false link: `missing` is never read.
-    assert_eq!(ok(&mut env, "1 > 2 < missing"), ScriptValue::Bool(false));
+    assert_eq!(ok(&mut env, "1 > 2 < missing"), FALSE);
 }
 
 #[test]
 fn operator_precedence() {
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "6 | 3 & 5"), ScriptValue::Int(7));
-    assert_eq!(ok(&mut env, "true && (6 | 0)"), ScriptValue::Bool(true));
-    assert_eq!(
-        ok(&mut env, "false || true && true"),
-        ScriptValue::Bool(true)
-    );
-    assert_eq!(
-        ok(&mut env, "false && true || true"),
-        ScriptValue::Bool(true)
-    );
-    assert_eq!(ok(&mut env, "(2 + 3) * 4"), ScriptValue::Int(20));
-    assert_eq!(ok(&mut env, "2 * (3 + 4)"), ScriptValue::Int(14));
+    assert_eq!(ok(&mut env, "6 | 3 & 5"), ScriptValue::Double(7.0));
+    assert_eq!(ok(&mut env, "true && (6 | 0)"), TRUE);
+    assert_eq!(ok(&mut env, "false || true && true"), TRUE);
+    assert_eq!(ok(&mut env, "false && true || true"), TRUE);
+    assert_eq!(ok(&mut env, "(2 + 3) * 4"), ScriptValue::Double(20.0));
+    assert_eq!(ok(&mut env, "2 * (3 + 4)"), ScriptValue::Double(14.0));
     // Bitwise binds tighter than comparison (BehaviorTree.CPP, unlike C).
-    assert_eq!(ok(&mut env, "6 & 3 == 2"), ScriptValue::Bool(true));
+    assert_eq!(ok(&mut env, "6 & 3 == 2"), TRUE);
 }
 
 #[test]
 fn unary_operators() {
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "!true"), ScriptValue::Bool(false));
-    assert_eq!(ok(&mut env, "!false"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "!!true"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "~0"), ScriptValue::Int(!0));
-    assert_eq!(ok(&mut env, "-(3 + 2)"), ScriptValue::Int(-5));
-    assert_eq!(ok(&mut env, "10 + -3"), ScriptValue::Int(7));
-    assert_eq!(ok(&mut env, "~2.5"), ScriptValue::Int(!2));
+    assert_eq!(ok(&mut env, "!true"), FALSE);
+    assert_eq!(ok(&mut env, "!false"), TRUE);
+    assert_eq!(ok(&mut env, "!!true"), TRUE);
+    assert_eq!(ok(&mut env, "~0"), ScriptValue::Double(-1.0));
+    assert_eq!(ok(&mut env, "-(3 + 2)"), ScriptValue::Double(-5.0));
+    assert_eq!(ok(&mut env, "10 + -3"), ScriptValue::Double(7.0));
+    assert_eq!(ok(&mut env, "~2.5"), ScriptValue::Double(-3.0));
 }
 
 #[test]
@@ -425,8 +430,8 @@ fn ternary_expressions() {
     let mut env = Map::new();
     assert_eq!(ok(&mut env, "true ? 1 : 2"), ScriptValue::Int(1));
     assert_eq!(ok(&mut env, "false ? 1 : 2"), ScriptValue::Int(2));
-    assert_eq!(ok(&mut env, "true ? 2 + 3 : 10"), ScriptValue::Int(5));
-    assert_eq!(ok(&mut env, "false ? 10 : 2 + 3"), ScriptValue::Int(5));
+    assert_eq!(ok(&mut env, "true ? 2 + 3 : 10"), ScriptValue::Double(5.0));
+    assert_eq!(ok(&mut env, "false ? 10 : 2 + 3"), ScriptValue::Double(5.0));
     assert_eq!(ok(&mut env, "3 > 2 ? 'yes' : 'no'"), text("yes"));
     assert_eq!(ok(&mut env, "3 < 2 ? 'yes' : 'no'"), text("no"));
     // Right-associative, and only the chosen branch runs.
@@ -560,7 +565,7 @@ fn runtime_errors_point_at_the_operator_or_name() {
         (
             "w := 'a'; w - 1",
             12,
-            "operator `-` needs numbers (or booleans), got a string and an int",
+            "operator `-` needs numbers, got a string and an int",
         ),
         (
             "'a' + 1",
@@ -575,27 +580,27 @@ fn runtime_errors_point_at_the_operator_or_name() {
         (
             "n := 1; n = 2.5",
             8,
-            "can't assign to `n`: a double (2.5) can't be stored in an entry of type int",
+            "can't assign to `n`: it holds an int, and 2.5 is not a whole number",
         ),
         (
             "n := 5; n /= 2",
             8,
-            "can't assign to `n`: a double (2.5) can't be stored in an entry of type int",
+            "can't assign to `n`: it holds an int, and 2.5 is not a whole number",
         ),
         (
             "s := 'x'; s -= 'y'",
             12,
-            "`-=` can't combine the string entry `s` with a string",
+            "`-=` can't be used with a string (only `+=` appends a string)",
         ),
         (
             "s := 'x'; s += 1",
             12,
-            "`+=` can't combine the string entry `s` with an int",
+            "`+=` needs a number in `s`, which holds a string",
         ),
         (
             "i := 1; i += 'y'",
-            10,
-            "`+=` can't combine the int entry `i` with a string",
+            8,
+            "can't assign to `i`: it holds an int; a string (1y) can't be stored in it",
         ),
         (
             "-'a'",
@@ -611,13 +616,13 @@ fn runtime_errors_point_at_the_operator_or_name() {
         (
             "'abc' ? 1 : 2",
             6,
-            "the condition of `? :` must be a boolean or a number, but it is the string \
-             'abc' (only 'true', 'false', '1' and '0' read as booleans)",
+            "the condition of `? :` must be a number (or `true` / `false`), but it is the \
+             string 'abc'",
         ),
         (
             "'a' && true",
             4,
-            "operator `&&` needs numbers (or booleans), got a string and a bool",
+            "operator `&&` needs numbers, got a string and a double",
         ),
         (
             "~1e19",
@@ -635,63 +640,81 @@ fn runtime_errors_point_at_the_operator_or_name() {
 }
 
 #[test]
-fn integers_stay_integers_except_division() {
+fn computed_numbers_are_doubles() {
+    // BehaviorTree.CPP 4.10 computes in doubles: only literals and entries are integers.
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "2 * 3"), ScriptValue::Int(6));
-    assert_eq!(ok(&mut env, "2 * 3.0"), ScriptValue::Double(6.0));
+    assert_eq!(ok(&mut env, "2 * 3"), ScriptValue::Double(6.0));
     assert_eq!(ok(&mut env, "7 / 2"), ScriptValue::Double(3.5));
-    assert_eq!(ok(&mut env, "6 / 2"), ScriptValue::Double(3.0));
     assert_eq!(ok(&mut env, "1 / 0"), ScriptValue::Double(f64::INFINITY));
-    assert_eq!(ok(&mut env, "true + true"), ScriptValue::Int(2));
-    // Overflow falls back to a double, as BehaviorTree.CPP's doubles would give.
+    assert_eq!(ok(&mut env, "true + true"), ScriptValue::Double(2.0));
+    assert_eq!(ok(&mut env, "-1"), ScriptValue::Double(-1.0));
     assert_eq!(
-        ok(&mut env, "9223372036854775807 + 1"),
-        ScriptValue::Double(2f64.powi(63))
+        ok(&mut env, "9007199254740993"),
+        ScriptValue::Int(9007199254740993)
     );
-    assert_eq!(ok(&mut env, "1 == 1.0"), ScriptValue::Bool(true));
-    // Double equality allows f32::EPSILON, as BehaviorTree.CPP's IsSame.
-    assert_eq!(ok(&mut env, "0.1 + 0.2 == 0.3"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "1.0 == 1.000001"), ScriptValue::Bool(false));
-    // Integer equality is exact even beyond 2^53.
-    assert_eq!(
-        ok(&mut env, "9007199254740993 == 9007199254740992"),
-        ScriptValue::Bool(false)
-    );
+    assert_eq!(ok(&mut env, "1 == 1.0"), TRUE);
+    // Equality allows f32::EPSILON, as BehaviorTree.CPP's IsSame, also between integers.
+    assert_eq!(ok(&mut env, "0.1 + 0.2 == 0.3"), TRUE);
+    assert_eq!(ok(&mut env, "3 == 3.0000001"), TRUE);
+    assert_eq!(ok(&mut env, "1.0 == 1.000001"), FALSE);
+    assert_eq!(ok(&mut env, "9007199254740993 == 9007199254740992"), TRUE);
+    // The examples of the issue: `c` is created holding 6.0 and takes 1.5.
+    ok(&mut env, "c := 2 * 3; c = c / 4");
+    assert_eq!(env["c"], ScriptValue::Double(1.5));
+    ok(&mut env, "a := 1 + 1; a = 2.5");
+    assert_eq!(env["a"], ScriptValue::Double(2.5));
+    // An integer entry stays one: whole results are stored, fractions refused.
+    ok(&mut env, "i := 5; i += 1; i *= 1.5");
+    assert_eq!(env["i"], ScriptValue::Int(9));
+    assert!(run(&mut env, "i -= 0.5").is_err());
 }
 
 #[test]
 fn strings_concatenate_and_compare() {
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "'abc' < 'abd'"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "'b' > 'abc'"), ScriptValue::Bool(true));
+    assert_eq!(ok(&mut env, "'abc' < 'abd'"), TRUE);
+    assert_eq!(ok(&mut env, "'b' > 'abc'"), TRUE);
     assert_eq!(ok(&mut env, "'a' .. 1"), text("a1"));
-    assert_eq!(ok(&mut env, "'a' .. 2.5"), text("a2.5"));
+    // A double prints as C++'s std::to_string: six decimals.
+    assert_eq!(ok(&mut env, "'a' .. 2.5"), text("a2.500000"));
     assert_eq!(ok(&mut env, "1 .. 'a'"), text("1a"));
-    assert_eq!(ok(&mut env, "'ok=' .. true"), text("ok=true"));
-    assert_eq!(ok(&mut env, "'2.5' == 2.5"), ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "'true' == 1"), ScriptValue::Bool(true));
+    assert_eq!(ok(&mut env, "'ok=' .. true"), text("ok=1.000000"));
+    assert_eq!(ok(&mut env, "'n=' .. (1 + 2)"), text("n=3.000000"));
+    assert_eq!(ok(&mut env, "'x' .. -0.5"), text("x-0.500000"));
+    // `..` of two numbers gives nothing (BehaviorTree.CPP): storing it fails.
+    assert_eq!(ok(&mut env, "1 .. 2"), ScriptValue::Empty);
+    assert_eq!(
+        run(&mut env, "s := 1 .. 2").expect_err("empty").message,
+        "the right operand of `:=` is not initialized"
+    );
+    assert_eq!(ok(&mut env, "'2.5' == 2.5"), TRUE);
+    assert_eq!(ok(&mut env, "'true' == 1"), TRUE);
     assert_eq!(ok(&mut env, "s := 'ab'; s += 'cd'; s"), text("abcd"));
 }
 
 #[test]
 fn assignment_converts_to_the_entry_type() {
+    // BehaviorTree.CPP 4.10's ExprAssignment, for entries created by scripts.
     let mut env = Map::new();
-    // `:=` on an existing entry behaves like `=`, type check included.
+    // `:=` on an existing entry behaves like `=`, conversion included.
     ok(&mut env, "n := 1; n := 2.0");
     assert_eq!(env["n"], ScriptValue::Int(2));
     assert!(run(&mut env, "n := 'word'").is_err());
-    assert_eq!(ok(&mut env, "n = '42'"), ScriptValue::Int(42));
+    // A string into a number entry is read as a number: the entry then holds a double.
+    assert_eq!(ok(&mut env, "n = '42'"), ScriptValue::Double(42.0));
     ok(&mut env, "d := 1.5; d = 2");
     assert_eq!(env["d"], ScriptValue::Double(2.0));
-    ok(&mut env, "b := true; b = 1");
-    assert_eq!(env["b"], ScriptValue::Bool(true));
-    assert_eq!(ok(&mut env, "b = 'false'"), ScriptValue::Bool(false));
-    assert!(run(&mut env, "b = 2").is_err());
+    // `true` is a double, so `b` is one too.
+    ok(&mut env, "b := true; b = 5");
+    assert_eq!(env["b"], ScriptValue::Double(5.0));
+    assert_eq!(ok(&mut env, "b = 'false'"), ScriptValue::Double(0.0));
+    ok(&mut env, "flag := 1; flag = true");
+    assert_eq!(env["flag"], ScriptValue::Int(1));
     assert!(run(&mut env, "t := 'x'; t = 3").is_err());
     // Assignments are expressions whose value is what was stored.
     assert_eq!(
         ok(&mut env, "k := (j := 4) * 2; j + k"),
-        ScriptValue::Int(12)
+        ScriptValue::Double(12.0)
     );
 }
 
@@ -699,7 +722,7 @@ fn assignment_converts_to_the_entry_type() {
 fn both_sides_of_logic_operators_run() {
     // BehaviorTree.CPP does not short-circuit `&&` / `||`.
     let mut env = Map::new();
-    assert_eq!(ok(&mut env, "false && (x := 1)"), ScriptValue::Bool(false));
+    assert_eq!(ok(&mut env, "false && (x := 1)"), FALSE);
     assert_eq!(env["x"], ScriptValue::Int(1));
     assert!(run(&mut env, "true || missing").is_err());
 }
@@ -711,7 +734,12 @@ fn environment_refusals_become_script_errors() {
         fn get(&self, name: &str) -> Option<ScriptValue> {
             (name == "speed").then_some(ScriptValue::Empty)
         }
-        fn assign(&mut self, _: &str, _: ScriptValue, _: bool) -> Result<(), String> {
+        fn assign(
+            &mut self,
+            _: &str,
+            _: ScriptValue,
+            _: AssignMode,
+        ) -> Result<ScriptValue, String> {
             Err("the port `speed` is declared as a Pose".to_owned())
         }
     }
@@ -731,7 +759,7 @@ fn environment_refusals_become_script_errors() {
 fn conditions_read_truthiness() {
     let mut env = Map::from([
         ("count".to_owned(), ScriptValue::Int(2)),
-        ("ready".to_owned(), ScriptValue::Bool(true)),
+        ("ready".to_owned(), ScriptValue::Int(1)),
         ("label".to_owned(), text("idle")),
         ("flag".to_owned(), text("True")),
         ("pending".to_owned(), ScriptValue::Empty),
@@ -741,14 +769,14 @@ fn conditions_read_truthiness() {
     assert_eq!(cond("count", &mut env), Ok(true));
     assert_eq!(cond("count - 2", &mut env), Ok(false));
     assert_eq!(cond("0.0", &mut env), Ok(false));
-    assert_eq!(cond("flag", &mut env), Ok(true));
-    let e = cond("x := 1; label", &mut env).expect_err("not a condition");
-    assert_eq!(e.offset, 8);
+    // A string is not a condition, not even 'True' (BehaviorTree.CPP fails to cast it).
+    let e = cond("flag", &mut env).expect_err("not a condition");
     assert_eq!(
         e.message,
-        "the condition must be a boolean or a number, but it is the string 'idle' \
-         (only 'true', 'false', '1' and '0' read as booleans)"
+        "the condition must be a number (or `true` / `false`), but it is the string 'True'"
     );
+    let e = cond("x := 1; label", &mut env).expect_err("not a condition");
+    assert_eq!(e.offset, 8);
     let e = cond("pending", &mut env).expect_err("empty");
     assert_eq!(e.message, "the condition is not initialized");
 }
@@ -765,7 +793,7 @@ fn deep_nesting_is_an_error_not_a_crash() {
     assert!(Script::parse(&negations).is_err());
     // Realistic sizes are fine.
     let sum = vec!["1"; 100].join(" + ");
-    assert_eq!(ok(&mut Map::new(), &sum), ScriptValue::Int(100));
+    assert_eq!(ok(&mut Map::new(), &sum), ScriptValue::Double(100.0));
     let nested = format!("{}1{}", "(".repeat(60), ")".repeat(60));
     assert_eq!(ok(&mut Map::new(), &nested), ScriptValue::Int(1));
 }
@@ -806,21 +834,23 @@ fn variables_are_listed_without_running() {
 
 #[test]
 fn assigned_types_known_before_running_match_evaluation() {
-    use tightpack_bt::script::ScriptType::{self, Bool, Double, Int, Str};
+    use tightpack_bt::script::ScriptType::{self, Double, Int, Str};
     let mut env = Map::from([("y".to_owned(), ScriptValue::Int(4))]);
     for (src, expected) in [
         ("x := 0", Some(Int)),
         ("x := -2.5", Some(Double)),
         ("x := 'a' + 'b'", Some(Str)),
-        ("x := 1 + 2 * 3", Some(Int)),
+        ("x := 1 + 2 * 3", Some(Double)),
         ("x := 1 + 2.0", Some(Double)),
         ("x := y / 2", Some(Double)),
         ("x := y .. ''", Some(Str)),
-        ("x := y < 3 || !true", Some(Bool)),
-        ("x := ~y & 0xFF", Some(Int)),
+        ("x := y < 3 || !true", Some(Double)),
+        ("x := ~y & 0xFF", Some(Double)),
+        ("x := true", Some(Double)),
         ("x := y > 1 ? 1 : 2", Some(Int)),
         ("x := y > 1 ? 1 : 'two'", None),
-        ("x := y * 2", None),
+        ("x := y * 2", Some(Double)),
+        ("x := y + 2", None),
         ("x := (z := 3)", None),
     ] {
         let script = Script::parse(src).expect(src);
@@ -845,9 +875,9 @@ fn tutorial_09_scripting_precondition() {
     };
     ok(&mut env, " msg:='hello world' ");
     ok(&mut env, " A:=THE_ANSWER; B:=3.14; color:=RED ");
-    assert_eq!(env.vars["A"], ScriptValue::Int(42));
+    assert_eq!(env.vars["A"], ScriptValue::Double(42.0));
     assert_eq!(env.vars["B"], ScriptValue::Double(3.14));
-    assert_eq!(env.vars["color"], ScriptValue::Int(1));
+    assert_eq!(env.vars["color"], ScriptValue::Double(1.0));
     let precondition = Script::parse("A>-B && color != BLUE").expect("parses");
     assert_eq!(precondition.eval_condition(&mut env), Ok(true));
 }
@@ -897,4 +927,92 @@ fn parsed_scripts_can_be_shared_between_threads() {
     shareable::<Script>();
     shareable::<ScriptError>();
     shareable::<ScriptValue>();
+}
+
+#[test]
+fn results_measured_with_bt_cpp_4_10() {
+    // Each script ran in a `Script` node of BehaviorTree.CPP 4.10 (an empty blackboard; a
+    // thrown exception is `Err` here, where the engine fails the node instead); the entries
+    // are the blackboard it left, with their types.
+    use ScriptValue::{Double as D, Int as I};
+    let s = |v: &str| ScriptValue::Str(v.to_owned());
+    /// The script, whether it ran without error, and the entries it left.
+    type Case = (&'static str, bool, Vec<(&'static str, ScriptValue)>);
+    let cases: Vec<Case> = vec![
+        ("c := 2 * 3; c = c / 4", true, vec![("c", D(1.5))]),
+        ("a := 1 + 1; a = 2.5", true, vec![("a", D(2.5))]),
+        ("a := 1; a = 2.5", false, vec![("a", I(1))]),
+        ("b := true; b = 5", true, vec![("b", D(5.0))]),
+        ("s := 'v=' .. 2.5", true, vec![("s", s("v=2.500000"))]),
+        ("s := 'v=' .. 3", true, vec![("s", s("v=3"))]),
+        ("s := 1 .. 2", false, vec![]),
+        ("x := -1", true, vec![("x", D(-1.0))]),
+        ("x := 7 / 2", true, vec![("x", D(3.5))]),
+        ("x := 0x10 | 1", true, vec![("x", D(17.0))]),
+        ("x := 5; x += 1", true, vec![("x", I(6))]),
+        ("x := 5; x /= 2", false, vec![("x", I(5))]),
+        ("x := 5.0; x /= 2", true, vec![("x", D(2.5))]),
+        ("s := 'a'; s += 'b'", true, vec![("s", s("ab"))]),
+        ("s := 'a'; s += 1", false, vec![("s", s("a"))]),
+        ("x := 'abc' == 'abc'", true, vec![("x", D(1.0))]),
+        ("x := '3' == 3", true, vec![("x", D(1.0))]),
+        ("x := 'abc' < 'abd'", true, vec![("x", D(1.0))]),
+        ("x := 3; x = '4'", true, vec![("x", D(4.0))]),
+        ("x := 'a'; x = 3", false, vec![("x", s("a"))]),
+        ("x := true ? 'yes' : 'no'", true, vec![("x", s("yes"))]),
+        ("x := 'false' ? 1 : 2", false, vec![]),
+        ("x := '' ? 1 : 2", false, vec![]),
+        ("x := !0", true, vec![("x", D(1.0))]),
+        ("x := ~5", true, vec![("x", D(-6.0))]),
+        ("x := 1 && 0", true, vec![("x", D(0.0))]),
+        ("x := 2.5 & 1", false, vec![]),
+        (
+            "x := 9007199254740993",
+            true,
+            vec![("x", I(9007199254740993))],
+        ),
+        (
+            "x := 1; y := x + 0.5",
+            true,
+            vec![("x", I(1)), ("y", D(1.5))],
+        ),
+        ("x := 1 < 2 < 3", true, vec![("x", D(1.0))]),
+        ("flag := 1; flag = true", true, vec![("flag", I(1))]),
+        ("x := 3; x = 'abc'", false, vec![("x", I(3))]),
+        ("x := 'a' + 'b'", true, vec![("x", s("ab"))]),
+        ("x := 'a' + 1", false, vec![]),
+        ("x := 1; x = x", true, vec![("x", I(1))]),
+        ("x := 2; x *= 1.5", true, vec![("x", I(3))]),
+        ("x := 0.1 + 0.2 == 0.3", true, vec![("x", D(1.0))]),
+        ("x := 3 == 3.0000001", true, vec![("x", D(1.0))]),
+        ("s := 'n=' .. (1 + 2)", true, vec![("s", s("n=3.000000"))]),
+        ("s := 'b=' .. true", true, vec![("s", s("b=1.000000"))]),
+        ("x := 1; x := 'str'", false, vec![("x", I(1))]),
+        ("x := -5 / 2", true, vec![("x", D(-2.5))]),
+        ("x := 10 - 2 * 3", true, vec![("x", D(4.0))]),
+        ("x := (1 == 1) + 1", true, vec![("x", D(2.0))]),
+        ("x := 1e3", true, vec![("x", D(1000.0))]),
+        ("x := 4; x -= 0.5", false, vec![("x", I(4))]),
+        ("s := 'x' .. -0.5", true, vec![("s", s("x-0.500000"))]),
+        (
+            "s := '' .. 1e20",
+            true,
+            vec![("s", s("100000000000000000000.000000"))],
+        ),
+        (
+            "x := 2; y := x == 2.0",
+            true,
+            vec![("x", I(2)), ("y", D(1.0))],
+        ),
+        ("z := 'abc' == 3", false, vec![]),
+    ];
+    for (src, succeeds, entries) in cases {
+        let mut env = Map::new();
+        assert_eq!(run(&mut env, src).is_ok(), succeeds, "{src}");
+        let expected: Map = entries
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect();
+        assert_eq!(env, expected, "{src}");
+    }
 }

@@ -44,7 +44,7 @@ fn allocations() -> usize {
 fn numeric_and_boolean_evaluation_does_not_allocate() {
     let mut env: HashMap<String, ScriptValue> = HashMap::from([
         ("count".to_owned(), ScriptValue::Int(1)),
-        ("ready".to_owned(), ScriptValue::Bool(true)),
+        ("ready".to_owned(), ScriptValue::Int(1)),
         ("force".to_owned(), ScriptValue::Double(12.5)),
     ]);
     let scripts: Vec<Script> = [

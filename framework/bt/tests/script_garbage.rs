@@ -20,7 +20,7 @@ fn environment() -> HashMap<String, ScriptValue> {
         ("a".to_owned(), ScriptValue::Int(3)),
         ("s".to_owned(), ScriptValue::Str("x".to_owned())),
         ("e".to_owned(), ScriptValue::Empty),
-        ("t".to_owned(), ScriptValue::Bool(true)),
+        ("t".to_owned(), ScriptValue::Double(1.0)),
     ])
 }
 

@@ -59,6 +59,8 @@ struct Scope {
 pub struct Blackboard {
     entries: Vec<Entry>,
     scopes: Vec<Scope>,
+    /// Scripting enums (name → value) the registry held when the tree was built.
+    enums: std::sync::Arc<std::collections::HashMap<String, i64>>,
 }
 
 impl Default for Blackboard {
@@ -78,6 +80,7 @@ impl Blackboard {
                 remap: BTreeMap::new(),
                 autoremap: false,
             }],
+            enums: Default::default(),
         }
     }
 
@@ -267,10 +270,17 @@ impl Blackboard {
     /// Writes a literal, parsed to the entry's declared type when that is a number or a
     /// boolean (BehaviorTree.CPP converts strings into typed entries the same way).
     pub fn write_text(&mut self, slot: SlotId, text: &str) -> Result<(), String> {
+        let value = self.parse_for(slot, text)?;
+        self.write(slot, value)
+    }
+
+    /// `text` converted to the entry's declared type (a string for an untyped or string
+    /// entry); the error names the entry and its type.
+    pub(crate) fn parse_for(&self, slot: SlotId, text: &str) -> Result<Value, String> {
         let Some(entry) = self.entries.get(slot.0 as usize) else {
             return Err(format!("no blackboard entry with slot {}", slot.0));
         };
-        let value = match entry.kind {
+        Ok(match entry.kind {
             ValueKind::Int => text.trim().parse::<i64>().map(Value::Int).map_err(|_| {
                 format!(
                     "blackboard entry `{}` is {}; `{text}` is not an integer",
@@ -308,8 +318,37 @@ impl Blackboard {
                 }
             },
             _ => Value::Str(text.to_string()),
-        };
-        self.write(slot, value)
+        })
+    }
+
+    /// What a script's assignment needs to know of an entry: whether a port declared its
+    /// type, and whether that type converts strings ([`Blackboard::parse_for`]).
+    pub(crate) fn script_typing(&self, slot: SlotId) -> (bool, bool) {
+        self.entries
+            .get(slot.0 as usize)
+            .map_or((false, false), |e| {
+                let typed = e.kind != ValueKind::Any;
+                let converts =
+                    typed && (!matches!(e.kind, ValueKind::Other(_)) || e.parse.is_some());
+                (typed, converts)
+            })
+    }
+
+    /// Stores a value a script assigned, as it is: BehaviorTree.CPP's scripts store their
+    /// value into an empty entry whatever type a port declared (ports convert when they
+    /// read), and the rules of [`crate::script::assignment`] already decided the rest. The
+    /// declared type is kept.
+    pub(crate) fn store(&mut self, slot: SlotId, value: Value) {
+        if let Some(entry) = self.entries.get_mut(slot.0 as usize) {
+            entry.value = value;
+            entry.sequence += 1;
+            entry.present = true;
+        }
+    }
+
+    /// The value of a registered scripting enum name (`RED`), if `name` is one.
+    pub fn enum_value(&self, name: &str) -> Option<i64> {
+        self.enums.get(name).copied()
     }
 
     /// Writes a typed value (any `T: Clone + Send + Sync + 'static`) into `key` of `scope`,

@@ -126,35 +126,39 @@ impl Value {
         }
     }
 
-    /// Reads the value as `T`, converting between number types (with range checks) and
-    /// parsing strings with `parse` when given. The error says what was found.
+    /// Reads the value as `T`, converting as BehaviorTree.CPP's `getInput` does: between
+    /// number types (range-checked; a double only into an integer when it is whole), numbers
+    /// and booleans (an integer 0 or 1, a double non-zero), anything scalar into a `String`
+    /// (a double as C++'s `std::to_string`), and strings, or numbers into a type with a
+    /// literal form (an enum), through `parse` when given. The error says what was found.
     pub fn read<T: Clone + 'static>(
         &self,
         parse: Option<crate::port::LiteralParser<T>>,
     ) -> Result<T, String> {
         let found = |v: &Value| format!("holds {}", v.type_name());
+        let parsed = |text: &str| parse.and_then(|p| p(text).ok());
         match self {
             Value::Empty => Err("has no value yet".to_string()),
             Value::Int(i) => int_as::<T>(*i)
+                .or_else(|| cast::<T, bool>(&(*i != 0)).filter(|_| matches!(i, 0 | 1)))
                 .or_else(|| cast::<T, String>(&i.to_string()))
+                .or_else(|| parsed(&i.to_string()))
                 .ok_or_else(|| found(self)),
             Value::Double(d) => {
                 let d = *d;
+                let whole = (d.fract() == 0.0 && d.abs() < 9.0e15).then_some(d as i64);
                 cast::<T, f64>(&d)
                     .or_else(|| cast::<T, f32>(&(d as f32)))
-                    .or_else(|| cast::<T, String>(&d.to_string()))
-                    .or_else(|| {
-                        // An integral double reads as an integer (scripts compute doubles).
-                        if d.fract() == 0.0 && d.abs() < 9.0e15 {
-                            int_as::<T>(d as i64)
-                        } else {
-                            None
-                        }
-                    })
+                    .or_else(|| cast::<T, bool>(&(d != 0.0)))
+                    .or_else(|| cast::<T, String>(&crate::script::format_double(d)))
+                    // A whole double reads as an integer (scripts compute doubles).
+                    .or_else(|| whole.and_then(int_as::<T>))
+                    .or_else(|| whole.and_then(|i| parsed(&i.to_string())))
                     .ok_or_else(|| found(self))
             }
             Value::Bool(b) => cast::<T, bool>(b)
-                .or_else(|| cast::<T, String>(&b.to_string()))
+                .or_else(|| int_as::<T>(i64::from(*b)))
+                .or_else(|| cast::<T, String>(&i64::from(*b).to_string()))
                 .ok_or_else(|| found(self)),
             Value::Str(s) => match cast::<T, String>(s) {
                 Some(v) => Ok(v),

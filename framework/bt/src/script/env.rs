@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 
 use super::ScriptValue;
+use super::assignment::{AssignMode, EntryState, Stored, assignment};
 
 /// Where a script reads and writes its variables: a blackboard scope, or a plain map in tests.
 ///
@@ -10,13 +11,11 @@ use super::ScriptValue;
 /// - [`get`](ScriptEnv::get) returns `None` when no entry of that name exists (the script
 ///   then fails with "variable `x` not found"), `Some(ScriptValue::Empty)` when the entry
 ///   exists but was never written, and the value otherwise.
-/// - [`assign`](ScriptEnv::assign) with `create == true` (operator `:=`) creates the entry if
-///   it is missing, else overwrites it like `=`. With `create == false` (operators `=`, `+=`,
-///   …) a missing entry is an error. The evaluator has already converted `value` to the
-///   type of the entry's current value (see [`ScriptValue::converted_for_entry`]), so a
-///   plain map just stores it; an environment that knows more (an empty entry whose port
-///   declares a type the script can't produce) returns `Err` with a message saying why,
-///   which becomes the script's error.
+/// - [`assign`](ScriptEnv::assign) stores `value` into entry `name` following
+///   [`super::assignment`] (which it applies with what it knows of the entry's type), and
+///   returns the value stored. With [`AssignMode::Create`] (operator `:=`) a missing entry
+///   is created first; with the other modes a missing entry is an error. `Err` carries a
+///   message saying why the assignment was refused.
 /// - [`enum_value`](ScriptEnv::enum_value) resolves registered enum names (`RED`, `BATT`).
 ///   Enum names shadow variables, and strings compared with numbers are looked up here too,
 ///   as in BehaviorTree.CPP.
@@ -24,9 +23,13 @@ pub trait ScriptEnv {
     /// The current value of entry `name`: `None` if there is no such entry.
     fn get(&self, name: &str) -> Option<ScriptValue>;
 
-    /// Stores `value` in entry `name`, creating the entry first when `create` is true.
-    /// `Err` carries a message saying why the assignment was refused.
-    fn assign(&mut self, name: &str, value: ScriptValue, create: bool) -> Result<(), String>;
+    /// Stores `value` in entry `name` and returns what was stored.
+    fn assign(
+        &mut self,
+        name: &str,
+        value: ScriptValue,
+        mode: AssignMode,
+    ) -> Result<ScriptValue, String>;
 
     /// The integer value of a registered enum name, if `name` is one. None are registered by
     /// default.
@@ -37,24 +40,35 @@ pub trait ScriptEnv {
 }
 
 /// A plain map as an environment: handy for tests, benchmarks and tools that run scripts
-/// without a tree. No enums.
+/// without a tree. Its entries are untyped, as entries created by scripts are; no enums.
 impl ScriptEnv for HashMap<String, ScriptValue> {
     fn get(&self, name: &str) -> Option<ScriptValue> {
         HashMap::get(self, name).cloned()
     }
 
-    fn assign(&mut self, name: &str, value: ScriptValue, create: bool) -> Result<(), String> {
-        match self.get_mut(name) {
-            Some(slot) => {
-                *slot = value;
-                Ok(())
-            }
-            None if create => {
-                self.insert(name.to_owned(), value);
-                Ok(())
-            }
-            None => Err(missing_entry_message(name)),
-        }
+    fn assign(
+        &mut self,
+        name: &str,
+        value: ScriptValue,
+        mode: AssignMode,
+    ) -> Result<ScriptValue, String> {
+        let current = match HashMap::get(self, name) {
+            Some(v) => v.clone(),
+            None if mode == AssignMode::Create => ScriptValue::Empty,
+            None => return Err(missing_entry_message(name)),
+        };
+        let entry = EntryState {
+            current: &current,
+            typed: false,
+            converts_strings: false,
+        };
+        let stored = match assignment(mode, entry, value, &|_| None)? {
+            Stored::Value(v) => v,
+            // An untyped entry converts nothing.
+            Stored::Converted(text) => ScriptValue::Str(text),
+        };
+        self.insert(name.to_owned(), stored.clone());
+        Ok(stored)
     }
 }
 

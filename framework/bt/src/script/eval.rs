@@ -1,22 +1,28 @@
-//! Evaluation of a parsed script against an environment, with BehaviorTree.CPP's rules.
+//! Evaluation of a parsed script against an environment, with BehaviorTree.CPP 4's rules.
 //!
-//! Numbers: `+ - *` of two integers (or booleans) stay integers, falling back to a double on
-//! overflow; `/` always gives a double (`7 / 2` is `3.5`, as in BehaviorTree.CPP, where every
-//! script number is a double). Equality between numbers that are not both integers allows
-//! `f32::EPSILON`, as BehaviorTree.CPP's `IsSame` does. A string compared with a number is
-//! read as a number (`'3' == 3`), as `true`/`false`, or as an enum name. Nothing here
-//! allocates unless a string is produced or an error is reported.
+//! Numbers: every arithmetic, bitwise, logical and comparison result is a double, as in
+//! BehaviorTree.CPP, where only integer literals and integer entries are integers. `==`
+//! and `!=` allow `f32::EPSILON` (BehaviorTree.CPP's `IsSame`). A string compared with a
+//! number is read as a number (`'3' == 3`), as `true`/`false`, or as an enum name. Nothing
+//! here allocates unless a string is produced or an error is reported.
 
+use super::assignment::AssignMode;
 use super::ast::{AssignOp, BinaryOp, ChainLink, CompareOp, Expr, UnaryOp};
 use super::env::missing_entry_message;
 use super::value::string_to_f64;
 use super::{ScriptEnv, ScriptError, ScriptValue};
 
-/// BehaviorTree.CPP's tolerance for `==` / `!=` between doubles.
+/// BehaviorTree.CPP's tolerance for `==` / `!=` between numbers.
 const EQUALITY_TOLERANCE: f64 = f32::EPSILON as f64;
 
 /// The exclusive upper bound of `i64` as a double (2^63).
 const I64_BOUND: f64 = 9_223_372_036_854_775_808.0;
+
+/// A double from a truth value (BehaviorTree.CPP's booleans are 1.0 and 0.0).
+#[inline]
+fn truth(b: bool) -> ScriptValue {
+    ScriptValue::Double(if b { 1.0 } else { 0.0 })
+}
 
 /// Evaluates one expression.
 pub(super) fn evaluate(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptValue, ScriptError> {
@@ -49,10 +55,10 @@ pub(super) fn evaluate(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptVal
             offset,
         } => {
             let value = evaluate(condition, env)?;
-            match value.is_truthy() {
-                Some(true) => evaluate(then, env),
-                Some(false) => evaluate(otherwise, env),
-                None => Err(not_a_condition(&value, "the condition of `? :`", *offset)),
+            if ternary_condition(&value, *offset)? {
+                evaluate(then, env)
+            } else {
+                evaluate(otherwise, env)
             }
         }
         Expr::Assign {
@@ -76,24 +82,37 @@ fn operand(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptValue, ScriptEr
     }
 }
 
+/// `cond ? a : b`: a number is true when non-zero; a string is read as a number
+/// (BehaviorTree.CPP casts the condition to a double).
+fn ternary_condition(value: &ScriptValue, offset: usize) -> Result<bool, ScriptError> {
+    match value {
+        ScriptValue::Str(s) => match s.parse::<f64>() {
+            Ok(d) => Ok(d != 0.0),
+            Err(_) => Err(not_a_condition(value, "the condition of `? :`", offset)),
+        },
+        other => other
+            .is_truthy()
+            .ok_or_else(|| not_a_condition(value, "the condition of `? :`", offset)),
+    }
+}
+
 /// The error for a value used as a condition that is not one.
 #[cold]
 pub(super) fn not_a_condition(value: &ScriptValue, what: &str, offset: usize) -> ScriptError {
     let message = match value {
         ScriptValue::Empty => format!("{what} is not initialized"),
-        ScriptValue::Str(s) => format!(
-            "{what} must be a boolean or a number, but it is the string '{s}' \
-             (only 'true', 'false', '1' and '0' read as booleans)"
-        ),
-        other => format!("{what} is not a boolean: {other}"),
+        ScriptValue::Str(s) => {
+            format!("{what} must be a number (or `true` / `false`), but it is the string '{s}'")
+        }
+        other => format!("{what} is not a number: {other}"),
     };
     ScriptError::new(offset, message)
 }
 
 fn read_name(name: &str, offset: usize, env: &dyn ScriptEnv) -> Result<ScriptValue, ScriptError> {
-    // Enum names shadow variables, as in BehaviorTree.CPP.
+    // Enum names shadow variables and read as doubles, as in BehaviorTree.CPP.
     if let Some(value) = env.enum_value(name) {
-        return Ok(ScriptValue::Int(value));
+        return Ok(ScriptValue::Double(value as f64));
     }
     env.get(name).ok_or_else(|| unknown_variable(name, offset))
 }
@@ -120,7 +139,7 @@ fn unary(op: UnaryOp, value: &ScriptValue, offset: usize) -> Result<ScriptValue,
         UnaryOp::Complement => "~",
         UnaryOp::Not => "!",
     };
-    match value {
+    let v = match value {
         ScriptValue::Empty => return Err(not_initialized("right", symbol, offset)),
         ScriptValue::Str(s) => {
             return Err(ScriptError::new(
@@ -128,53 +147,28 @@ fn unary(op: UnaryOp, value: &ScriptValue, offset: usize) -> Result<ScriptValue,
                 format!("prefix `{symbol}` needs a number, but got the string '{s}'"),
             ));
         }
-        _ => {}
-    }
-    Ok(match (op, value) {
-        (UnaryOp::Negate, ScriptValue::Int(i)) => i
-            .checked_neg()
-            .map_or(ScriptValue::Double(-(*i as f64)), ScriptValue::Int),
-        (UnaryOp::Negate, ScriptValue::Bool(b)) => ScriptValue::Int(-i64::from(*b)),
-        (UnaryOp::Negate, ScriptValue::Double(d)) => ScriptValue::Double(-d),
-        (UnaryOp::Complement, ScriptValue::Int(i)) => ScriptValue::Int(!i),
-        (UnaryOp::Complement, ScriptValue::Bool(b)) => ScriptValue::Int(!i64::from(*b)),
-        (UnaryOp::Complement, ScriptValue::Double(d)) => {
+        ScriptValue::Int(i) => *i as f64,
+        ScriptValue::Double(d) => *d,
+    };
+    Ok(match op {
+        UnaryOp::Negate => ScriptValue::Double(-v),
+        UnaryOp::Complement => {
             // BehaviorTree.CPP truncates the double towards zero after a range check.
-            if !(*d >= -I64_BOUND && *d < I64_BOUND) {
+            if !(-I64_BOUND..I64_BOUND).contains(&v) {
                 return Err(ScriptError::new(
                     offset,
-                    format!("the number {d} is out of range for the bitwise `~`"),
+                    format!("the number {v} is out of range for the bitwise `~`"),
                 ));
             }
-            ScriptValue::Int(!(d.trunc() as i64))
+            ScriptValue::Double(!(v.trunc() as i64) as f64)
         }
-        (UnaryOp::Not, v) => ScriptValue::Bool(v.as_f64() == Some(0.0)),
-        // Strings and Empty were rejected above.
-        (_, ScriptValue::Str(_) | ScriptValue::Empty) => ScriptValue::Empty,
+        UnaryOp::Not => truth(v == 0.0),
     })
 }
 
-/// `+ - * /` on two numbers.
-fn arithmetic(op: BinaryOp, l: &ScriptValue, r: &ScriptValue) -> ScriptValue {
-    let integers = !matches!(l, ScriptValue::Double(_)) && !matches!(r, ScriptValue::Double(_));
-    if integers
-        && op != BinaryOp::Div
-        && let (Some(a), Some(b)) = (l.as_i64(), r.as_i64())
-    {
-        let exact = match op {
-            BinaryOp::Add => a.checked_add(b),
-            BinaryOp::Sub => a.checked_sub(b),
-            BinaryOp::Mul => a.checked_mul(b),
-            _ => None,
-        };
-        if let Some(v) = exact {
-            return ScriptValue::Int(v);
-        }
-    }
-    let (a, b) = (
-        l.as_f64().unwrap_or(f64::NAN),
-        r.as_f64().unwrap_or(f64::NAN),
-    );
+/// `+ - * /` on two numbers: always a double.
+#[inline]
+fn arithmetic(op: BinaryOp, a: f64, b: f64) -> ScriptValue {
     ScriptValue::Double(match op {
         BinaryOp::Add => a + b,
         BinaryOp::Sub => a - b,
@@ -189,37 +183,40 @@ fn binary(
     r: ScriptValue,
     offset: usize,
 ) -> Result<ScriptValue, ScriptError> {
-    // The per-tick case, numbers and booleans, stays small and inline; strings, `Empty` and
-    // errors go through `binary_other`.
-    if l.is_number() && r.is_number() {
+    // The per-tick case, two numbers, stays small and inline; strings, `Empty` and errors go
+    // through `binary_other`.
+    if let (Some(a), Some(b)) = (l.as_f64(), r.as_f64()) {
         match op {
             BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div => {
-                return Ok(arithmetic(op, &l, &r));
+                return Ok(arithmetic(op, a, b));
             }
-            BinaryOp::And | BinaryOp::Or => {
-                let (a, b) = (l.as_f64() != Some(0.0), r.as_f64() != Some(0.0));
-                return Ok(ScriptValue::Bool(if op == BinaryOp::And {
-                    a && b
-                } else {
-                    a || b
-                }));
-            }
+            BinaryOp::And => return Ok(truth(a != 0.0 && b != 0.0)),
+            BinaryOp::Or => return Ok(truth(a != 0.0 || b != 0.0)),
             BinaryOp::BitAnd | BinaryOp::BitOr | BinaryOp::BitXor => {
-                if let (Some(a), Some(b)) = (l.as_i64(), r.as_i64()) {
-                    return Ok(ScriptValue::Int(match op {
-                        BinaryOp::BitAnd => a & b,
-                        BinaryOp::BitOr => a | b,
-                        _ => a ^ b,
-                    }));
-                }
+                let (Some(x), Some(y)) = (l.as_i64(), r.as_i64()) else {
+                    return Err(ScriptError::new(
+                        offset,
+                        format!(
+                            "bitwise `{}` needs whole numbers, got {a} and {b}",
+                            op.symbol()
+                        ),
+                    ));
+                };
+                return Ok(ScriptValue::Double(match op {
+                    BinaryOp::BitAnd => x & y,
+                    BinaryOp::BitOr => x | y,
+                    _ => x ^ y,
+                } as f64));
             }
-            BinaryOp::Concat => {}
+            // BehaviorTree.CPP's `..` of two numbers yields nothing: a later use fails as
+            // "not initialized".
+            BinaryOp::Concat => return Ok(ScriptValue::Empty),
         }
     }
     binary_other(op, l, r, offset)
 }
 
-/// `binary` for everything but the numeric fast path: strings, `Empty`, and the errors.
+/// `binary` for everything but two numbers: strings, `Empty`, and the errors.
 #[inline(never)]
 fn binary_other(
     op: BinaryOp,
@@ -234,7 +231,6 @@ fn binary_other(
     if r == ScriptValue::Empty {
         return Err(not_initialized("right", symbol, offset));
     }
-    let numbers = l.is_number() && r.is_number();
     match (op, l, r) {
         (BinaryOp::Concat, ScriptValue::Str(mut a), r) => {
             use std::fmt::Write;
@@ -255,16 +251,10 @@ fn binary_other(
                 r.type_with_article()
             ),
         )),
-        (BinaryOp::BitAnd | BinaryOp::BitOr | BinaryOp::BitXor, l, r) if numbers => {
-            Err(ScriptError::new(
-                offset,
-                format!("bitwise `{symbol}` needs integer operands, got {l} and {r}"),
-            ))
-        }
         (_, l, r) => Err(ScriptError::new(
             offset,
             format!(
-                "operator `{symbol}` needs numbers (or booleans), got {} and {}",
+                "operator `{symbol}` needs numbers, got {} and {}",
                 l.type_with_article(),
                 r.type_with_article()
             ),
@@ -282,11 +272,11 @@ fn compare_chain(
         let rhs = operand(&link.operand, env)?;
         // Like BehaviorTree.CPP, the chain stops at the first false link.
         if !compare_pair(link.op, &lhs, &rhs, link.offset, env)? {
-            return Ok(ScriptValue::Bool(false));
+            return Ok(truth(false));
         }
         lhs = rhs;
     }
-    Ok(ScriptValue::Bool(true))
+    Ok(truth(true))
 }
 
 fn ordered<T: PartialOrd>(op: CompareOp, a: T, b: T, equal: bool) -> bool {
@@ -304,6 +294,7 @@ fn compare_f64(op: CompareOp, a: f64, b: f64) -> bool {
     ordered(op, a, b, (a - b).abs() <= EQUALITY_TOLERANCE)
 }
 
+#[inline]
 fn compare_pair(
     op: CompareOp,
     l: &ScriptValue,
@@ -311,12 +302,9 @@ fn compare_pair(
     offset: usize,
     env: &dyn ScriptEnv,
 ) -> Result<bool, ScriptError> {
-    match (l, r) {
-        (ScriptValue::Int(a), ScriptValue::Int(b)) => Ok(ordered(op, a, b, a == b)),
-        _ => match (l.as_f64(), r.as_f64()) {
-            (Some(a), Some(b)) => Ok(compare_f64(op, a, b)),
-            _ => compare_other(op, l, r, offset, env),
-        },
+    match (l.as_f64(), r.as_f64()) {
+        (Some(a), Some(b)) => Ok(compare_f64(op, a, b)),
+        _ => compare_other(op, l, r, offset, env),
     }
 }
 
@@ -364,6 +352,40 @@ fn compare_other(
     }
 }
 
+/// The new value of a compound assignment (`x += v`): numbers give a double; `+=` of a
+/// string appends it to the entry's text (BehaviorTree.CPP).
+fn compound(
+    op: AssignOp,
+    current: ScriptValue,
+    value: ScriptValue,
+    name: &str,
+    offset: usize,
+) -> Result<ScriptValue, ScriptError> {
+    let symbol = op.symbol();
+    let arithmetic_op = op.arithmetic().unwrap_or(BinaryOp::Add);
+    match (current, value) {
+        (ScriptValue::Empty, _) => Err(not_initialized("left", symbol, offset)),
+        (c, v) if v.is_number() => match (c.as_f64(), v.as_f64()) {
+            (Some(a), Some(b)) => Ok(arithmetic(arithmetic_op, a, b)),
+            _ => Err(ScriptError::new(
+                offset,
+                format!(
+                    "`{symbol}` needs a number in `{name}`, which holds {}",
+                    c.type_with_article()
+                ),
+            )),
+        },
+        (c, ScriptValue::Str(v)) if op == AssignOp::Add => Ok(ScriptValue::Str(format!("{c}{v}"))),
+        (_, v) => Err(ScriptError::new(
+            offset,
+            format!(
+                "`{symbol}` can't be used with {} (only `+=` appends a string)",
+                v.type_with_article()
+            ),
+        )),
+    }
+}
+
 /// Assignments are not on the per-tick condition path: kept out of line so `evaluate`
 /// stays small.
 #[inline(never)]
@@ -385,42 +407,19 @@ fn assign(
     if value == ScriptValue::Empty {
         return Err(not_initialized("right", symbol, offset));
     }
-    // Read the entry after the right side ran: it may have assigned the same entry.
-    let current = env.get(name);
     let refused =
         |why: String| ScriptError::new(name_offset, format!("can't assign to `{name}`: {why}"));
-    let stored = match op.arithmetic() {
-        None => match &current {
-            Some(existing) => value
-                .converted_for_entry(existing, &|n| env.enum_value(n))
-                .map_err(refused)?,
-            None => value,
-        },
-        Some(arithmetic_op) => {
-            let current = current.ok_or_else(missing)?;
-            let result = match (&current, value) {
-                (ScriptValue::Empty, _) => return Err(not_initialized("left", symbol, offset)),
-                (c, v) if v.is_number() && c.is_number() => arithmetic(arithmetic_op, c, &v),
-                (ScriptValue::Str(c), ScriptValue::Str(v)) if op == AssignOp::Add => {
-                    ScriptValue::Str(format!("{c}{v}"))
-                }
-                (c, v) => {
-                    return Err(ScriptError::new(
-                        offset,
-                        format!(
-                            "`{symbol}` can't combine the {} entry `{name}` with {}",
-                            c.type_name(),
-                            v.type_with_article()
-                        ),
-                    ));
-                }
-            };
-            result
-                .converted_for_entry(&current, &|n| env.enum_value(n))
-                .map_err(refused)?
+    let (value, mode) = match op {
+        AssignOp::Create => (value, AssignMode::Create),
+        AssignOp::Set => (value, AssignMode::Set),
+        _ => {
+            // Read the entry after the right side ran: it may have assigned the same entry.
+            let current = env.get(name).ok_or_else(missing)?;
+            (
+                compound(op, current, value, name, offset)?,
+                AssignMode::Compound,
+            )
         }
     };
-    env.assign(name, stored.clone(), op == AssignOp::Create)
-        .map_err(refused)?;
-    Ok(stored)
+    env.assign(name, value, mode).map_err(refused)
 }

@@ -241,8 +241,9 @@ impl Parser<'_> {
         let literal = match token.tok {
             Tok::Int(v) => ScriptValue::Int(v),
             Tok::Real(v) => ScriptValue::Double(v),
-            Tok::True => ScriptValue::Bool(true),
-            Tok::False => ScriptValue::Bool(false),
+            // BehaviorTree.CPP's booleans are the doubles 1.0 and 0.0.
+            Tok::True => ScriptValue::Double(1.0),
+            Tok::False => ScriptValue::Double(0.0),
             Tok::Str => ScriptValue::Str(self.src[token.start + 1..token.end - 1].to_owned()),
             Tok::Name => {
                 self.advance();

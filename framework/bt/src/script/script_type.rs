@@ -1,7 +1,7 @@
 //! The types a script value can have, and what can be known of them before running.
 
 use super::ScriptValue;
-use super::ast::{BinaryOp, Expr, UnaryOp};
+use super::ast::{BinaryOp, Expr};
 
 /// The type of a non-empty [`ScriptValue`], as a tree loader compares it with port types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -10,8 +10,6 @@ pub enum ScriptType {
     Int,
     /// [`ScriptValue::Double`]
     Double,
-    /// [`ScriptValue::Bool`]
-    Bool,
     /// [`ScriptValue::Str`]
     Str,
 }
@@ -22,7 +20,6 @@ impl ScriptValue {
         match self {
             ScriptValue::Int(_) => Some(ScriptType::Int),
             ScriptValue::Double(_) => Some(ScriptType::Double),
-            ScriptValue::Bool(_) => Some(ScriptType::Bool),
             ScriptValue::Str(_) => Some(ScriptType::Str),
             ScriptValue::Empty => None,
         }
@@ -30,45 +27,26 @@ impl ScriptValue {
 }
 
 /// The type `expr` evaluates to whenever it evaluates without error, if that is known
-/// without reading any entry: literals, comparisons and logic (`Bool`), `/` (`Double`),
-/// `..` (`Str`), bitwise operators (`Int`), and `+ - *` of operands whose types are known.
-/// Integer overflow, which turns an `Int` result into a `Double`, is not foreseen.
+/// without reading any entry: literals, every computed number (a double, as in
+/// BehaviorTree.CPP), and the text `..` or `+` makes of a string.
 pub(super) fn infer(expr: &Expr) -> Option<ScriptType> {
     use ScriptType::*;
-    let numeric = |t: Option<ScriptType>| matches!(t, Some(Int | Double | Bool));
     match expr {
         Expr::Literal(value) => value.script_type(),
         Expr::Name { .. } => None,
-        Expr::Unary { op, operand, .. } => match op {
-            UnaryOp::Not => Some(Bool),
-            UnaryOp::Complement => Some(Int),
-            UnaryOp::Negate => match infer(operand) {
-                Some(Double) => Some(Double),
-                Some(Int | Bool) => Some(Int),
-                _ => None,
-            },
-        },
-        Expr::Binary { op, lhs, rhs, .. } => match op {
-            BinaryOp::Div => Some(Double),
-            BinaryOp::Concat => Some(Str),
-            BinaryOp::And | BinaryOp::Or => Some(Bool),
-            BinaryOp::BitAnd | BinaryOp::BitOr | BinaryOp::BitXor => Some(Int),
-            BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul => {
-                let (l, r) = (infer(lhs), infer(rhs));
-                if *op == BinaryOp::Add && l == Some(Str) && r == Some(Str) {
-                    Some(Str)
-                } else if numeric(l) && numeric(r) {
-                    if l == Some(Double) || r == Some(Double) {
-                        Some(Double)
-                    } else {
-                        Some(Int)
-                    }
-                } else {
-                    None
-                }
+        Expr::Unary { .. } | Expr::Compare { .. } => Some(Double),
+        Expr::Binary { op, lhs, rhs, .. } => {
+            let (l, r) = (infer(lhs), infer(rhs));
+            let text = l == Some(Str) || r == Some(Str);
+            match op {
+                // Text with anything, or nothing at all (two numbers).
+                BinaryOp::Concat => text.then_some(Str),
+                // Two strings join; two numbers add; a name may be either.
+                BinaryOp::Add if text => Some(Str),
+                BinaryOp::Add => (l.is_some() && r.is_some()).then_some(Double),
+                _ => Some(Double),
             }
-        },
-        Expr::Compare { .. } => Some(Bool),
+        }
         Expr::Ternary {
             then, otherwise, ..
         } => {

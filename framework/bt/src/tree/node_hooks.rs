@@ -130,18 +130,8 @@ fn run(script: &Option<Script>, what: &str, ctx: &mut TickContext<'_>) {
 fn condition(script: &Script, what: &str, ctx: &mut TickContext<'_>) -> Result<bool, ()> {
     let scope = ctx.scope();
     let mut env = BlackboardEnv::new(ctx.blackboard_mut(), scope);
-    let result = script.eval(&mut env);
-    match result {
-        Ok(value) => match value.is_truthy() {
-            Some(b) => Ok(b),
-            None => {
-                ctx.report(&NodeError::new(format!(
-                    "{what} script returned {}, not a boolean",
-                    value.type_name()
-                )));
-                Err(())
-            }
-        },
+    match script.eval_condition(&mut env) {
+        Ok(b) => Ok(b),
         Err(e) => {
             ctx.report(&NodeError::new(format!("{what} script: {}", e.message)));
             Err(())

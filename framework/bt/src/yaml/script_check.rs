@@ -1,5 +1,9 @@
 //! Load-time check of script assignments against the types ports declared for entries:
-//! `ms := true` where a `Sleep` reads `{ms}` as u64 is a mistake known before the run.
+//! `pose := 3` where a node reads `{pose}` as a pose (a type with no literal form, which
+//! neither a number nor a string can become) is a mistake known before the run. A script
+//! may store any number or string in an entry a port declared otherwise, as in
+//! BehaviorTree.CPP: the port converts it when it reads (`ms := true` for a u64 port reads
+//! as 1), so those are not checked here.
 
 use super::node_check::script_position;
 use super::tree_builder::SourceFile;
@@ -22,23 +26,14 @@ fn describe(t: ScriptType) -> &'static str {
     match t {
         ScriptType::Int => "an integer",
         ScriptType::Double => "a number",
-        ScriptType::Bool => "a boolean",
         ScriptType::Str => "a string",
     }
 }
 
-/// Whether storing a value of type `t` into an entry declared `kind` fails for certain (the
-/// same rules as [`Blackboard::write`], where strings may still parse, so they pass).
-fn conflicts(t: ScriptType, kind: ValueKind, parses_strings: bool) -> bool {
-    match (t, kind) {
-        (_, ValueKind::Any | ValueKind::Str) => false,
-        (ScriptType::Str, ValueKind::Other(_)) => !parses_strings,
-        (ScriptType::Str, _) => false,
-        (_, ValueKind::Other(_)) => true,
-        (ScriptType::Bool, ValueKind::Bool) => false,
-        (ScriptType::Bool, _) | (_, ValueKind::Bool) => true,
-        (ScriptType::Int | ScriptType::Double, ValueKind::Int | ValueKind::Double) => false,
-    }
+/// Whether a value of type `t` stored in an entry declared `kind` can never be read back by
+/// the port that declared it: a type with no literal form takes neither numbers nor text.
+fn conflicts(_t: ScriptType, kind: ValueKind, parses_strings: bool) -> bool {
+    matches!(kind, ValueKind::Other(_)) && !parses_strings
 }
 
 /// Reports every assignment whose value's type cannot go into the entry it names.
@@ -66,7 +61,7 @@ pub(crate) fn check_script_types(
                     file.map_or("?", |f| f.display.as_str()),
                     position,
                     format!(
-                        "script in `{}`: assigns {} to `{}`, a blackboard entry of type {type_name} (declared by a port)",
+                        "script in `{}`: assigns {} to `{}`, a blackboard entry of type {type_name} (declared by a port), which has no literal form: only a node can write it",
                         placed.attribute,
                         describe(t),
                         var.name

@@ -135,3 +135,60 @@ fn every_switch_size_is_registered_with_its_child_count() {
         assert_eq!(h.board.ticks(&format!("c{}", n - 1)), 1, "Switch{n}");
     }
 }
+
+/// A Switch2 over `{v}` after `script`, then `after`, with stubs per case.
+fn switch_after(script: &str, cases: (&str, &str), after: &str) -> Harness {
+    Harness::new(&format!(
+        r#"
+Main:
+  Sequence:
+    children:
+      - Script: {{ code: "{script}" }}
+      - Switch2:
+          variable: "{{v}}"
+          case_1: "{}"
+          case_2: "{}"
+          children:
+            - StubCondition: {{ id: first }}
+            - StubCondition: {{ id: second }}
+            - StubCondition: {{ id: default }}
+      - Script: {{ code: "{after}" }}
+"#,
+        cases.0, cases.1
+    ))
+}
+
+#[test]
+fn switch_keeps_the_number_a_script_put_in_its_variable() {
+    // gtest_switch.cpp, with the variable set by a script. BehaviorTree.CPP 4.10 keeps the
+    // script's value in the entry the Switch's string port declared: `v := 3` matches the
+    // case "3" and `v + 1` is then 4.0; `v := 5 / 2` (2.5) matches "2.5" and doubles to 5.0.
+    let mut h = switch_after("v := 3", ("1", "3"), "w := v + 1");
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!(h.board.take_log(), ["second"]);
+    assert_eq!((h.get::<i64>("v"), h.get::<f64>("w")), (3, 4.0));
+    let mut h = switch_after("v := 5 / 2", ("2.5", "3"), "w := v * 2");
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!(h.board.take_log(), ["first"]);
+    assert_eq!(h.get::<f64>("w"), 5.0);
+    // `true` is 1.0: it matches the case "1", not "true".
+    let mut h = switch_after("v := true", ("1", "true"), "x := 0");
+    assert_eq!(h.run(), (Status::Success, 1));
+    assert_eq!(h.board.take_log(), ["first"]);
+}
+
+#[test]
+fn switch_compares_strings_then_integers_then_numbers() {
+    // SwitchTest / SwitchStringEquality.RejectsTrailingCharacters: "2" matches "2.0" as a
+    // number, "1abc" matches neither "1" nor "1abc " (the default runs).
+    let mut h = Harness::new(
+        "Main:\n  Switch2:\n    variable: \"2\"\n    case_1: \"1\"\n    case_2: \"2.0\"\n    children: [{ StubCondition: { id: one } }, { StubCondition: { id: two } }, { StubCondition: { id: default } }]\n",
+    );
+    assert_eq!(h.run(), (Status::Success, 1));
+    assert_eq!(h.board.take_log(), ["two"]);
+    let mut h = Harness::new(
+        "Main:\n  Switch2:\n    variable: \"1abc\"\n    case_1: \"1\"\n    case_2: \"1abc \"\n    children: [{ StubCondition: { id: one } }, { StubCondition: { id: two } }, { StubCondition: { id: default } }]\n",
+    );
+    assert_eq!(h.run(), (Status::Success, 1));
+    assert_eq!(h.board.take_log(), ["default"]);
+}

@@ -201,18 +201,34 @@ Main:
 
 #[test]
 fn set_blackboard_converts_into_a_typed_entry() {
+    // gtest_blackboard.cpp IssueSetBlackboard / gtest_port_type_rules.cpp: a literal written
+    // into an entry a port declared as an integer is parsed to an integer (BehaviorTree.CPP
+    // 4.10: n = 41, k = 42.0); into a fresh entry it stays a string, which an integer port
+    // still reads (m = 41).
     let mut h = Harness::new(
         r#"
 Main:
   Sequence:
     children:
-      - Script: { code: "n := 1" }
+      - ReadInt: { value: "{n}", copy: "{m}", _skipIf: "true" }
       - SetBlackboard: { output_key: n, value: "41" }
-      - ScriptCondition: { code: "n + 1 == 42" }
+      - Script: { code: "k := n + 1" }
 "#,
     );
-    assert_eq!(h.tick(), Status::Success, "{:?}", h.tree.errors());
-    assert_eq!(h.get::<i64>("n"), 41);
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!((h.get::<i64>("n"), h.get::<f64>("k")), (41, 42.0));
+    let mut h = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - SetBlackboard: { output_key: n, value: "41" }
+      - ReadInt: { value: "{n}", copy: "{m}" }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!(h.get::<String>("n"), "41");
+    assert_eq!(h.get::<i64>("m"), 41);
 }
 
 #[test]
@@ -222,7 +238,7 @@ fn numbers_convert_between_widths_with_range_checks() {
 Main:
   Sequence:
     children:
-      - Script: { code: "ms := 20; neg := -5" }
+      - Script: { code: "ms := 20" }
       - Sleep: { msec: "{ms}" }
 "#,
     );
@@ -235,7 +251,7 @@ Main:
     assert_eq!(h.tick(), Status::Failure);
     assert_eq!(
         h.tree.errors()[0].message,
-        "input port `msec`: blackboard entry `neg` holds i64, expected u64"
+        "input port `msec`: blackboard entry `neg` holds f64, expected u64"
     );
 }
 

@@ -239,18 +239,21 @@ fn garbage_never_panics() {
 
 #[test]
 fn script_assignments_that_cannot_fit_a_port_type_are_load_errors() {
+    // A type with no literal form (a shared queue) takes neither a number nor a string: a
+    // script assigning one is refused before the run.
     let d = diagnostics(
-        "main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - Script: { code: \"ms := true; ok := 1\" }\n        - Sleep: { msec: \"{ms}\" }\n        - StubCondition: { id: \"{ok}\" }\n",
+        "main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - Script: { code: \"q := 3; ok := 1\" }\n        - MakeQueueInt: { items: \"1\", queue: \"{q}\" }\n        - StubCondition: { id: \"{ok}\" }\n",
     );
-    // `ok := 1` fits a String entry (as text); a boolean cannot be a u64.
     assert_eq!(
         d,
         vec![
-            "test.yaml:6:28: script in `code`: assigns a boolean to `ms`, a blackboard entry of type u64 (declared by a port)"
+            "test.yaml:6:28: script in `code`: assigns an integer to `q`, a blackboard entry of type SharedQueue<i64> (declared by a port), which has no literal form: only a node can write it"
         ]
     );
-    // A string may still parse, so it is left to run time.
+    // A number or a string into a number port is left to the port, which converts it when it
+    // reads (BehaviorTree.CPP 4.10 runs `ms := true` before a Sleep of `{ms}`: 1 ms).
     assert!(diagnostics("main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - Script: { code: \"ms := '30'\" }\n        - Sleep: { msec: \"{ms}\" }\n").is_empty());
+    assert!(diagnostics("main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - Script: { code: \"ms := true\" }\n        - Sleep: { msec: \"{ms}\" }\n").is_empty());
 }
 
 #[test]

@@ -9,8 +9,9 @@ use crate::{
 
 /// Evaluates `code`; its value is the condition.
 ///
-/// - **Success** when the script yields true, **Failure** when false (or on a script
-///   error, which is logged).
+/// - **Success** when the script yields a non-zero number (`true`, `a < b`, `n`),
+///   **Failure** when zero (or on a script error, which is logged: a string or an unset
+///   entry is not a condition).
 ///
 /// ```yaml
 /// - ScriptCondition: { code: "picked_count >= 3" }
@@ -37,15 +38,8 @@ impl NodeSpec for ScriptCondition {
 impl Condition for ScriptCondition {
     fn check(&mut self, ctx: &mut TickContext<'_>) -> Result<bool, NodeError> {
         let scope = ctx.scope();
-        let value = self
-            .program
-            .eval(&mut BlackboardEnv::new(ctx.blackboard_mut(), scope))
-            .map_err(|e| NodeError::new(format!("script: {}", e.message)))?;
-        value.is_truthy().ok_or_else(|| {
-            NodeError::new(format!(
-                "script yielded {}, not a boolean",
-                value.type_name()
-            ))
-        })
+        self.program
+            .eval_condition(&mut BlackboardEnv::new(ctx.blackboard_mut(), scope))
+            .map_err(|e| NodeError::new(format!("script: {}", e.message)))
     }
 }

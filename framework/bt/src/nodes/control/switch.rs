@@ -10,8 +10,10 @@ const NAMES: [&str; 7] = [
 const CASES: [&str; 6] = ["case_1", "case_2", "case_3", "case_4", "case_5", "case_6"];
 
 /// `SwitchN` has `N` cases plus a default: `N + 1` children. It ticks the child of the first
-/// `case_i` equal to `variable` (as strings, or as numbers when both parse as numbers), or
-/// the last child when none matches.
+/// `case_i` equal to `variable` (as strings, or as numbers when both read as numbers, an
+/// enum name as its value), or the last child when none matches. `variable` is read as
+/// text: an entry a script set to a number keeps its number (`v := 3` then `v + 1` is 4.0)
+/// and matches the case `3`.
 ///
 /// - The chosen child's result is the result (Skipped included).
 /// - If another child was running from an earlier tick, it is halted first.
@@ -65,13 +67,25 @@ impl<const N: usize> NodeSpec for Switch<N> {
     }
 }
 
-/// BehaviorTree.CPP's `CheckStringEquality`: equal strings, or equal numbers.
-fn same_value(a: &str, b: &str) -> bool {
+/// BehaviorTree.CPP's `CheckStringEquality`: equal strings, or equal integers, or equal
+/// numbers (within `f32::EPSILON`), where a registered enum name stands for its value.
+fn same_value(a: &str, b: &str, enum_value: &dyn Fn(&str) -> Option<i64>) -> bool {
     if a == b {
         return true;
     }
-    match (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
-        (Ok(x), Ok(y)) => (x - y).abs() <= f64::EPSILON * x.abs().max(y.abs()).max(1.0),
+    let integer = |s: &str| enum_value(s).or_else(|| s.parse::<i64>().ok());
+    if let (Some(x), Some(y)) = (integer(a), integer(b))
+        && x == y
+    {
+        return true;
+    }
+    let real = |s: &str| {
+        enum_value(s)
+            .map(|v| v as f64)
+            .or_else(|| s.parse::<f64>().ok())
+    };
+    match (real(a), real(b)) {
+        (Some(x), Some(y)) => (x - y).abs() <= f64::from(f32::EPSILON),
         _ => false,
     }
 }
@@ -87,7 +101,7 @@ impl<const N: usize> Behavior for Switch<N> {
         if let Ok(variable) = self.variable.get(ctx) {
             for (i, case) in self.cases.iter().enumerate() {
                 if let Ok(value) = case.get(ctx)
-                    && same_value(&variable, &value)
+                    && same_value(&variable, &value, &|n| ctx.blackboard().enum_value(n))
                 {
                     matched = i;
                     break;

@@ -56,17 +56,11 @@ impl Behavior for Precondition {
     ) -> Status {
         if !self.child_running {
             let scope = ctx.scope();
-            let value = self
+            let truth = match self
                 .script
-                .eval(&mut BlackboardEnv::new(ctx.blackboard_mut(), scope));
-            let truth = match value.as_ref().map(|v| v.is_truthy()) {
-                Ok(Some(b)) => b,
-                Ok(None) => {
-                    ctx.report(&NodeError::new(
-                        "Precondition: `if` did not yield a boolean",
-                    ));
-                    return Status::Failure;
-                }
+                .eval_condition(&mut BlackboardEnv::new(ctx.blackboard_mut(), scope))
+            {
+                Ok(b) => b,
                 Err(e) => {
                     ctx.report(&NodeError::new(format!("Precondition: {}", e.message)));
                     return Status::Failure;
