@@ -154,6 +154,17 @@ impl Blackboard {
             entry.kind = kind;
             entry.type_name = type_name;
             entry.declared = kind != ValueKind::Any;
+        } else if entry.kind == ValueKind::Str {
+            // Declared as text first: any port may read it, converting the text
+            // (BehaviorTree.CPP accepts a string entry on every typed port).
+        } else if kind == ValueKind::Str {
+            return Err(format!(
+                "blackboard entry `{}` is {} (declared by an earlier port), not String; as in \
+                 BehaviorTree.CPP, only an entry first declared as a String may be read as \
+                 another type: put the String port first, or give it an entry of its own \
+                 (a Script can fill it: `text := '' .. {}`)",
+                entry.key, entry.type_name, entry.key
+            ));
         } else if !entry.kind.compatible(kind) {
             return Err(format!(
                 "blackboard entry `{}` is {}, not {}",

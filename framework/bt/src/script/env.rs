@@ -67,7 +67,12 @@ impl ScriptEnv for HashMap<String, ScriptValue> {
             // An untyped entry converts nothing.
             Stored::Converted(text) => ScriptValue::Str(text),
         };
-        self.insert(name.to_owned(), stored.clone());
+        match self.get_mut(name) {
+            Some(slot) => *slot = stored.clone(),
+            None => {
+                self.insert(name.to_owned(), stored.clone());
+            }
+        }
         Ok(stored)
     }
 }

@@ -116,9 +116,8 @@ impl TreeBuilder<'_> {
                 None => return self.placeholder(id),
             }
         } else {
-            for (i, child) in ast.children.iter().enumerate() {
-                children.push(self.build_node(child, file, scope, &path, i));
-            }
+            // The node's own ports before its children's, as BehaviorTree.CPP creates nodes:
+            // which port declares an entry first decides its type.
             let build = registration.build.clone();
             let mut binder = PortBinder::new(
                 &label,
@@ -127,7 +126,7 @@ impl TreeBuilder<'_> {
                 &mut self.blackboard,
                 scope,
             );
-            match build(&mut binder) {
+            let behavior: Box<dyn Behavior> = match build(&mut binder) {
                 Ok(b) => b,
                 Err(e) => {
                     let position = e
@@ -138,7 +137,11 @@ impl TreeBuilder<'_> {
                     self.error(file, position, e.message);
                     Box::new(Failed)
                 }
+            };
+            for (i, child) in ast.children.iter().enumerate() {
+                children.push(self.build_node(child, file, scope, &path, i));
             }
+            behavior
         };
         for attribute in &ast.attributes {
             if let Some(script) = &attribute.script {

@@ -385,3 +385,84 @@ fn defaults_of_a_custom_type_literal_entry_and_same_name() {
         "defaults.yaml:4:29: port `input` of `DefaultPoints`: expected `x,y`, found `1;2`"
     );
 }
+
+#[test]
+fn a_string_entry_is_read_by_typed_ports_through_its_text() {
+    // gtest_port_type_rules.cpp (string entries on typed ports): BehaviorTree.CPP 4.10 loads
+    // these trees and converts the text when each port reads it.
+    let mut h = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - WriteString: { text: "42", out: "{x}" }
+      - ReadInt: { value: "{x}", copy: "{y}" }
+      - ReadDouble: { value: "{x}", copy: "{z}" }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!(h.get::<String>("x"), "42");
+    assert_eq!((h.get::<i64>("y"), h.get::<f64>("z")), (42, 42.0));
+    let mut h = Harness::new(
+        "Main:\n  Sequence:\n    children:\n      - WriteString: { text: \"true\", out: \"{x}\" }\n      - ReadBool: { value: \"{x}\", copy: \"{b}\" }\n",
+    );
+    assert_eq!(h.run(), (Status::Success, 1));
+    assert!(h.get::<bool>("b"));
+    // Text that is no number fails the reading port (BehaviorTree.CPP throws there).
+    let mut h = Harness::new(
+        "Main:\n  Sequence:\n    children:\n      - WriteString: { text: \"abc\", out: \"{x}\" }\n      - ReadInt: { value: \"{x}\", copy: \"{y}\" }\n",
+    );
+    assert_eq!(h.run(), (Status::Failure, 1));
+    assert_eq!(
+        h.tree.errors()[0].message,
+        "input port `value`: blackboard entry `x` holds the string `abc`: expected an integer (i64), found `abc`, expected i64"
+    );
+}
+
+#[test]
+fn a_typed_entry_is_not_redeclared_as_a_string() {
+    // The other way round BehaviorTree.CPP 4.10 refuses the tree ("initially created with
+    // type [int] and, later type [std::string]"); so does the loader, saying what to do.
+    let errors = crate::stub::diagnostics(
+        "main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - ReadInt: { value: \"{x}\", copy: \"{y}\" }\n        - WriteString: { text: \"abc\", out: \"{x}\" }\n",
+    );
+    assert_eq!(
+        errors,
+        [
+            "test.yaml:7:44: port `out`: blackboard entry `x` is i64 (declared by an earlier port), not String; as in BehaviorTree.CPP, only an entry first declared as a String may be read as another type: put the String port first, or give it an entry of its own (a Script can fill it: `text := '' .. x`)"
+        ]
+    );
+}
+
+#[test]
+fn a_node_declares_its_ports_before_its_children_do() {
+    // BehaviorTree.CPP creates a node before its children: a Switch's `variable` (a String)
+    // declares `{x}` first, so the integer port of its child may read it (x = y = 5); with
+    // the integer port first, the Switch is refused.
+    let mut h = Harness::new(
+        r#"
+Main:
+  Sequence:
+    children:
+      - Script: { code: "x := 5" }
+      - Switch2:
+          variable: "{x}"
+          case_1: "5"
+          case_2: "6"
+          children:
+            - ReadInt: { value: "{x}", copy: "{y}" }
+            - AlwaysFailure
+            - AlwaysFailure
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!((h.get::<i64>("x"), h.get::<i64>("y")), (5, 5));
+    let errors = crate::stub::diagnostics(
+        "main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n        - ReadInt: { value: \"{x}\", copy: \"{y}\", _skipIf: \"true\" }\n        - Switch2: { variable: \"{x}\", case_1: \"5\", case_2: \"6\", children: [AlwaysSuccess, AlwaysFailure, AlwaysFailure] }\n",
+    );
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0].starts_with("test.yaml:7:32: port `variable`: blackboard entry `x` is i64"),
+        "{errors:?}"
+    );
+}
