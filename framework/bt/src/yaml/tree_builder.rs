@@ -35,6 +35,28 @@ pub(crate) struct TreeBuilder<'a> {
     pub scripts: Vec<super::script_check::PlacedScript>,
 }
 
+/// A SubTree's literal remapping as BehaviorTree.CPP 4.10 stores it: text that is wholly an
+/// integer (no `.` or exponent) is an integer, else wholly a number a double, else the text
+/// (`"0"` is the number 0, `"1;2;3"` and `" 1"` stay text), so the subtree's scripts compute
+/// with it.
+fn literal_value(text: &str) -> crate::Value {
+    let numeric = text.bytes().any(|b| b.is_ascii_digit())
+        && text
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'-' | b'+' | b'.' | b'e' | b'E'));
+    if numeric {
+        if !text.contains(['.', 'e', 'E'])
+            && let Ok(i) = text.parse::<i64>()
+        {
+            return crate::Value::Int(i);
+        }
+        if let Ok(d) = text.parse::<f64>() {
+            return crate::Value::Double(d);
+        }
+    }
+    crate::Value::Str(text.to_string())
+}
+
 /// Stands in for a node that could not be built (its error is reported).
 struct Failed;
 
@@ -216,7 +238,7 @@ impl TreeBuilder<'_> {
                     let value = attribute
                         .typed
                         .clone()
-                        .unwrap_or_else(|| crate::Value::Str(text.clone()));
+                        .unwrap_or_else(|| literal_value(text));
                     self.blackboard.set_local_literal(child_scope, key, value);
                 }
             }

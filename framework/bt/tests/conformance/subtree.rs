@@ -186,3 +186,26 @@ trees:
     h.set("from_parent", 100i64);
     assert_eq!(h.tick(), Status::Success, "{:?}", h.tree.errors());
 }
+
+#[test]
+fn literal_remappings_that_are_numbers_are_stored_as_numbers() {
+    // gtest_subtree.cpp, with literal remappings: BehaviorTree.CPP 4.10 stores a literal
+    // that is wholly an integer as an integer, wholly a number as a double, else as text, so
+    // the subtree's scripts compute with it: out = 3.0, and `count == 2` holds.
+    let mut h = Harness::from_file_text(
+        r#"
+main: Main
+trees:
+  Main:
+    SubTree: { tree: Sub, count: "2", ratio: "0.5", list: "1;2;3", label: abc, big: "1e3", out: "{out}" }
+  Sub:
+    Sequence:
+      children:
+        - Script: { code: "out := count + 1; r := ratio * 2; l := list .. ''; b := big + 1" }
+        - ScriptCondition: { code: "count == 2" }
+        - Script: { code: "s := label .. '!'" }
+"#,
+    );
+    assert_eq!(h.run(), (Status::Success, 1), "{:?}", h.tree.errors());
+    assert_eq!(h.get::<f64>("out"), 3.0);
+}
