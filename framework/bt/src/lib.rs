@@ -124,7 +124,7 @@ pub use port::{
     Input, Output, Port, PortBinder, PortDirection, PortSource, PortType, PortValue, ValueKind,
 };
 pub use real_time_clock::RealTimeClock;
-pub use registry::{ChildCount, NodeModel, Registry};
+pub use registry::{ChildCount, NodeModel, Registry, ScriptingEnum};
 pub use resources::Resources;
 pub use script::{Script, ScriptEnv, ScriptError, ScriptValue};
 pub use status::{NodeKind, Status};

@@ -333,14 +333,22 @@ impl Blackboard {
     }
 
     /// What a script's assignment needs to know of an entry: whether a port declared its
-    /// type, and whether that type converts strings ([`Blackboard::parse_for`]).
+    /// type, and whether that type converts strings ([`Blackboard::parse_for`]). A type of
+    /// a plugin (an enum) does not convert a string into an entry that holds a number: the
+    /// string is read as a number instead (an enum name), so scripts still see a number.
     pub(crate) fn script_typing(&self, slot: SlotId) -> (bool, bool) {
         self.entries
             .get(slot.0 as usize)
             .map_or((false, false), |e| {
                 let typed = e.kind != ValueKind::Any;
-                let converts =
-                    typed && (!matches!(e.kind, ValueKind::Other(_)) || e.parse.is_some());
+                let converts = typed
+                    && match e.kind {
+                        ValueKind::Other(_) => {
+                            e.parse.is_some()
+                                && !matches!(e.value, Value::Int(_) | Value::Double(_))
+                        }
+                        _ => true,
+                    };
                 (typed, converts)
             })
     }
@@ -355,6 +363,14 @@ impl Blackboard {
             entry.sequence += 1;
             entry.present = true;
         }
+    }
+
+    /// Gives the blackboard the scripting enums its scripts may name.
+    pub(crate) fn set_enums(
+        &mut self,
+        enums: std::sync::Arc<std::collections::HashMap<String, i64>>,
+    ) {
+        self.enums = enums;
     }
 
     /// The value of a registered scripting enum name (`RED`), if `name` is one.

@@ -6,7 +6,9 @@ mod node_model;
 // One concept per file, named after its type (STYLE.md), even inside its namesake module.
 #[allow(clippy::module_inception)]
 mod registry;
+mod scripting_enum;
 
 pub use nearest::nearest;
 pub use node_model::{ChildCount, NodeModel};
 pub use registry::{BuildFn, Registry};
+pub use scripting_enum::ScriptingEnum;

@@ -44,6 +44,8 @@ pub(crate) struct Registration {
 pub struct Registry {
     pub(crate) entries: BTreeMap<String, Registration>,
     pub(crate) loaded_plugins: Vec<std::path::PathBuf>,
+    /// Scripting enum names and their values, shared with the trees built from here.
+    pub(crate) scripting_enums: Arc<std::collections::HashMap<String, i64>>,
 }
 
 impl Registry {
@@ -137,6 +139,48 @@ impl Registry {
     /// The registered name closest to `name`, if one is close enough to be a likely typo.
     pub fn suggest(&self, name: &str) -> Option<&str> {
         crate::registry::nearest(name, self.entries.keys().map(String::as_str))
+    }
+
+    /// Makes `name` usable in scripts as the number `value` (BehaviorTree.CPP's
+    /// `registerScriptingEnum`): `color := RED`, `color == RED`, a `Switch` case `RED`. An
+    /// enum name shadows a blackboard entry of the same name. Registering a name again with
+    /// another value replaces it (with a warning).
+    pub fn register_scripting_enum(&mut self, name: &str, value: i64) {
+        let enums = Arc::make_mut(&mut self.scripting_enums);
+        if let Some(previous) = enums.insert(name.to_string(), value)
+            && previous != value
+        {
+            tracing::warn!(
+                name,
+                previous,
+                value,
+                "scripting enum registered twice; the later value wins"
+            );
+        }
+    }
+
+    /// Registers every variant of a [`crate::ScriptingEnum`] (BehaviorTree.CPP's
+    /// `registerScriptingEnums<E>()`).
+    pub fn register_scripting_enums<E: crate::ScriptingEnum>(&mut self) {
+        for (name, variant) in E::VARIANTS {
+            self.register_scripting_enum(name, variant.value());
+        }
+    }
+
+    /// The value of a scripting enum name.
+    pub fn scripting_enum(&self, name: &str) -> Option<i64> {
+        self.scripting_enums.get(name).copied()
+    }
+
+    /// Every scripting enum name with its value, sorted by name.
+    pub fn scripting_enums(&self) -> Vec<(&str, i64)> {
+        let mut all: Vec<(&str, i64)> = self
+            .scripting_enums
+            .iter()
+            .map(|(name, value)| (name.as_str(), *value))
+            .collect();
+        all.sort_unstable();
+        all
     }
 
     /// The plugin libraries loaded so far.

@@ -212,7 +212,7 @@ impl TreeLoader {
             registry: &self.registry,
             trees: &set.trees,
             files: &set.files,
-            blackboard: Blackboard::new(),
+            blackboard: self.blackboard(),
             nodes: Vec::new(),
             errors: Vec::new(),
             stack: Vec::new(),
@@ -233,13 +233,20 @@ impl TreeLoader {
 }
 
 impl TreeLoader {
+    /// An empty blackboard that knows the registry's scripting enums.
+    fn blackboard(&self) -> Blackboard {
+        let mut blackboard = Blackboard::new();
+        blackboard.set_enums(self.registry.scripting_enums.clone());
+        blackboard
+    }
+
     /// Builds every tree of a library file in its own scope, for the build-time checks.
     fn check_library(&self, set: &mut FileSet) {
         let mut builder = TreeBuilder {
             registry: &self.registry,
             trees: &set.trees,
             files: &set.files,
-            blackboard: Blackboard::new(),
+            blackboard: self.blackboard(),
             nodes: Vec::new(),
             errors: Vec::new(),
             stack: Vec::new(),

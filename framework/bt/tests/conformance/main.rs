@@ -12,6 +12,7 @@ mod catalogue;
 mod conditions;
 mod decorator;
 mod entry_updates;
+mod enums;
 mod fallback;
 mod loops;
 mod parallel;

@@ -199,6 +199,16 @@ impl Harness {
         Harness::from_file_text(&text)
     }
 
+    /// A harness over a tree loaded elsewhere (its board already a resource).
+    pub fn with_tree(tree: Tree, board: Board) -> Harness {
+        Harness {
+            tree,
+            board,
+            tick: 0,
+            now: Duration::ZERO,
+        }
+    }
+
     pub fn from_file_text(text: &str) -> Harness {
         let registry = registry();
         let mut tree = match TreeLoader::new(&registry).load_str(text, "test.yaml") {
