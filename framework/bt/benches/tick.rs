@@ -1,7 +1,8 @@
 //! Engine benchmarks (issue 2, item 12): ns per node tick for a Sequence of 1000 trivial
 //! sync actions (without and with the trace recorder), a 10-deep nest of Sequence /
 //! Fallback / ReactiveSequence, a ReactiveSequence re-ticking a condition over a running
-//! action, and loading + validating a 1000-node YAML file.
+//! action, and loading + validating 1000-node YAML files (mixed nodes with ports, scripts
+//! and hooks; 1000 Script nodes; a plain Sequence).
 //!
 //! `cargo bench -p tightpack-bt --bench tick`. Per-node figures: divide the time per
 //! iteration by the node count printed in each benchmark's name.
@@ -88,6 +89,18 @@ fn file_1000() -> String {
     text
 }
 
+/// 1000 nodes: a Sequence of 999 Script nodes, each with its own script.
+fn scripts_1000() -> String {
+    let mut text = String::from("main: Main\ntrees:\n  Main:\n    Sequence:\n      children:\n");
+    for i in 0..999 {
+        text.push_str(&format!(
+            "        - Script: {{ code: \"x{} := {i} + 1\" }}\n",
+            i % 10
+        ));
+    }
+    text
+}
+
 fn bench_ticks(c: &mut Criterion) {
     let registry = Registry::with_builtins();
     let mut group = c.benchmark_group("tick");
@@ -162,6 +175,16 @@ fn bench_load(c: &mut Criterion) {
             black_box(parser.count())
         })
     });
+    let scripts = scripts_1000();
+    group.bench_function("load_and_validate_scripts/1000_nodes", |b| {
+        b.iter(|| {
+            black_box(
+                TreeLoader::new(&registry)
+                    .load_str(black_box(&scripts), "bench.yaml")
+                    .is_ok(),
+            )
+        })
+    });
     let sequence = sequence_1000();
     group.bench_function("load_and_validate_sequence/1001_nodes", |b| {
         b.iter(|| {
@@ -173,8 +196,9 @@ fn bench_load(c: &mut Criterion) {
         })
     });
     println!(
-        "file sizes: mixed {} bytes, sequence {} bytes",
+        "file sizes: mixed {} bytes, scripts {} bytes, sequence {} bytes",
         text.len(),
+        scripts.len(),
         sequence.len()
     );
     group.bench_function("registry_clone", |b| {

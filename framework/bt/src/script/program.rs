@@ -2,6 +2,7 @@
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 use super::ast::Expr;
 use super::eval::{evaluate, not_a_condition};
@@ -25,11 +26,14 @@ use super::{ScriptEnv, ScriptError, ScriptValue};
 /// assert_eq!(condition.eval_condition(&mut env)?, true);
 /// # Ok::<(), tightpack_bt::ScriptError>(())
 /// ```
+///
+/// A `Script` is shared, not copied, when cloned (the loader hands the one it parsed while
+/// validating to the node, its hooks and the type check).
 #[derive(Debug, Clone)]
 pub struct Script {
-    source: Box<str>,
+    source: Arc<str>,
     /// Each statement with the byte offset where it starts.
-    statements: Box<[(usize, Expr)]>,
+    statements: Arc<[(usize, Expr)]>,
 }
 
 impl Script {
@@ -40,7 +44,7 @@ impl Script {
         let statements = parse_statements(src)?;
         Ok(Script {
             source: src.into(),
-            statements: statements.into_boxed_slice(),
+            statements: statements.into(),
         })
     }
 
