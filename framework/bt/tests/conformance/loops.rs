@@ -165,7 +165,7 @@ Main:
 #[test]
 fn a_vector_or_a_string_entry_is_copied_into_a_queue() {
     // VectorInput_Issue969 (sum 600 in 4 ticks), and a string entry `4;5;6` (the subtree
-    // remapping case of issue 1065: sum 15 in 4 ticks).
+    // remapping case of BehaviorTree.CPP's issue #1065: sum 15 in 4 ticks).
     let mut h = Harness::new(
         r#"
 Main:
