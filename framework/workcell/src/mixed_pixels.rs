@@ -134,12 +134,13 @@ impl MixedPixelFilter {
         };
         let mut line = vec![0.0; width.max(height)];
         let mut flags = vec![false; width.max(height)];
+        let mut index = LineIndex::default();
         for v in 0..height {
             let row = &mut line[..width];
             for (z, &d) in row.iter_mut().zip(&depth[v * width..(v + 1) * width]) {
                 *z = read(d);
             }
-            self.mixed_in_line(row, &mut flags[..width]);
+            self.mixed_in_line(row, &mut flags[..width], &mut index);
             for (u, &f) in flags[..width].iter().enumerate() {
                 mixed[v * width + u] |= f;
             }
@@ -149,7 +150,7 @@ impl MixedPixelFilter {
             for (v, z) in column.iter_mut().enumerate() {
                 *z = read(depth[v * width + u]);
             }
-            self.mixed_in_line(column, &mut flags[..height]);
+            self.mixed_in_line(column, &mut flags[..height], &mut index);
             for (v, &f) in flags[..height].iter().enumerate() {
                 mixed[v * width + u] |= f;
             }
@@ -158,12 +159,13 @@ impl MixedPixelFilter {
     }
 
     /// Marks in `mixed` the mixed pixels of one image line (a row or a column; 0 where
-    /// nothing was measured).
-    fn mixed_in_line(&self, line: &[f64], mixed: &mut [bool]) {
+    /// nothing was measured). `index` is scratch space for the line's edge and hole counts.
+    fn mixed_in_line(&self, line: &[f64], mixed: &mut [bool], index: &mut LineIndex) {
         mixed.fill(false);
+        index.build(line, self.edge_threshold);
         for p in 0..line.len() {
             let z = line[p];
-            if z <= 0.0 || !self.near_edge(line, p) {
+            if z <= 0.0 || !self.near_edge(index, line.len(), p) {
                 continue;
             }
             let (Some(a), Some(b)) = (self.side(line, p, false), self.side(line, p, true)) else {
@@ -177,14 +179,13 @@ impl MixedPixelFilter {
     }
 
     /// `true` when an adjacent pair within `reach + 1` pixels of `p` jumps by more than the
-    /// edge threshold: the cheap test that spares the pixels far from any edge the rest.
-    fn near_edge(&self, line: &[f64], p: usize) -> bool {
+    /// edge threshold, or a pixel there is a hole: the cheap test that spares the pixels far
+    /// from any edge the rest. Two lookups in the line's running counts, whatever the reach.
+    fn near_edge(&self, index: &LineIndex, len: usize, p: usize) -> bool {
         let lo = p.saturating_sub(self.reach + 1);
-        let hi = (p + self.reach + 1).min(line.len() - 1);
-        (lo..hi).any(|q| {
-            let (a, b) = (line[q], line[q + 1]);
-            a > 0.0 && b > 0.0 && (a - b).abs() > self.edge_threshold
-        }) || (lo..=hi).any(|q| line[q] <= 0.0)
+        let hi = (p + self.reach + 1).min(len - 1);
+        index.edges_before[hi] > index.edges_before[lo]
+            || index.holes_before[hi + 1] > index.holes_before[lo]
     }
 
     /// The nearest pixel within `reach` of `p` on the side `after` (larger indices) or
@@ -239,6 +240,40 @@ impl MixedPixelFilter {
             last = Some(q);
         }
         false
+    }
+}
+
+/// Running counts along one image line, so that "is there an edge or a hole near this
+/// pixel" costs two lookups instead of a scan of the window around every pixel.
+#[derive(Debug, Default)]
+struct LineIndex {
+    /// `edges_before[i]`: how many adjacent measured pairs `(q, q + 1)` with `q < i` jump by
+    /// more than the edge threshold.
+    edges_before: Vec<u32>,
+    /// `holes_before[i]`: how many pixels `q < i` hold no measurement.
+    holes_before: Vec<u32>,
+}
+
+impl LineIndex {
+    /// Counts the edges and holes of `line` (the buffers are reused from line to line).
+    fn build(&mut self, line: &[f64], edge_threshold: f64) {
+        self.edges_before.clear();
+        self.holes_before.clear();
+        let (mut edges, mut holes) = (0u32, 0u32);
+        self.edges_before.push(0);
+        self.holes_before.push(0);
+        for (q, &z) in line.iter().enumerate() {
+            if z <= 0.0 {
+                holes += 1;
+            }
+            self.holes_before.push(holes);
+            if let Some(&next) = line.get(q + 1) {
+                if z > 0.0 && next > 0.0 && (z - next).abs() > edge_threshold {
+                    edges += 1;
+                }
+                self.edges_before.push(edges);
+            }
+        }
     }
 }
 
