@@ -1,6 +1,7 @@
 //! The packing trees' behaviour, pinned: the trace of every status change (and the final root
-//! blackboard and placement count) of V1 on seeds 0-2 with both perceptions and of every demo
-//! on seed 0 hash to the values in `tests/fixtures/trace_hashes.txt`.
+//! blackboard and placement count) of V1 on seeds 0-2 with both perceptions, of every demo on
+//! seed 0 and of V2-V5 on seed 0 (oracle, the paper's low noise) hash to the values in
+//! `tests/fixtures/trace_hashes.txt`.
 //!
 //! A refactoring or a speed-up must leave these byte-identical. A deliberate change of
 //! behaviour updates the file in its own commit, which says why and gives the figures before
@@ -10,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use tightpack::episode::{EpisodeOptions, EpisodeResult, Perception, run_episode_file};
+use tightpack_workcell::PerceptionNoise;
 
 /// Far more ticks than any of these episodes needs (they end in 30,000 or fewer).
 const MAX_TICKS: u64 = 60_000;
@@ -38,8 +40,18 @@ fn fingerprint(r: &EpisodeResult) -> String {
     )
 }
 
-/// The episodes pinned, by name: (name, tree, scene, seed, perception).
-fn episodes() -> Vec<(String, String, Option<String>, u64, Perception)> {
+/// One pinned episode: its name, tree, scene, seed, perception and pose noise.
+type Pinned = (
+    String,
+    String,
+    Option<String>,
+    u64,
+    Perception,
+    PerceptionNoise,
+);
+
+/// The episodes pinned.
+fn episodes() -> Vec<Pinned> {
     let mut list = Vec::new();
     for perception in [Perception::Sensed, Perception::Oracle] {
         for seed in 0..3 {
@@ -49,6 +61,7 @@ fn episodes() -> Vec<(String, String, Option<String>, u64, Perception)> {
                 None,
                 seed,
                 perception,
+                PerceptionNoise::NONE,
             ));
         }
     }
@@ -65,6 +78,22 @@ fn episodes() -> Vec<(String, String, Option<String>, u64, Perception)> {
             Some(format!("assets/scenes/{demo}.yaml")),
             0,
             Perception::Sensed,
+            PerceptionNoise::NONE,
+        ));
+    }
+    for variant in [
+        "v2_no_correction",
+        "v3_no_push",
+        "v4_no_topple",
+        "v5_baseline",
+    ] {
+        list.push((
+            format!("{variant}/oracle/low/seed0"),
+            format!("trees/{variant}.yaml"),
+            None,
+            0,
+            Perception::Oracle,
+            PerceptionNoise::LOW,
         ));
     }
     list
@@ -74,10 +103,11 @@ fn episodes() -> Vec<(String, String, Option<String>, u64, Perception)> {
 fn the_packing_trees_behave_exactly_as_pinned() {
     let fixture = path("tests/fixtures/trace_hashes.txt");
     let mut measured = String::new();
-    for (name, tree, scene, seed, perception) in episodes() {
+    for (name, tree, scene, seed, perception, noise) in episodes() {
         let mut options = EpisodeOptions::new(path(&tree))
             .seed(seed)
             .perception(perception)
+            .noise(noise)
             .max_ticks(MAX_TICKS)
             .record_trace(true);
         if let Some(scene) = scene {
