@@ -8,9 +8,14 @@
 //! every real face if none might), and surround the candidate on all sides (no edge or hole
 //! under the lip).
 
+use tightpack_workcell::ColumnGrid;
 use tightpack_workcell::PickPoint;
 use tightpack_workcell::PlaneFit;
-use tightpack_workcell::nalgebra::{Point3, Vector3};
+use tightpack_workcell::nalgebra::{Point3, Vector2, Vector3};
+
+/// How far the column query around a candidate reaches beyond the lip, metres: the exact test
+/// decides, and a query a hair wider than the lip cannot miss a point the test keeps.
+const QUERY_PAD: f64 = 1e-6;
 
 /// Settings of [`locally_graspable_point`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,17 +72,32 @@ pub fn locally_graspable_point(
     candidates.sort_by(|a, b| points[*b].z.total_cmp(&points[*a].z).then(a.cmp(b)));
     let r2 = params.cup_radius * params.cup_radius;
     let cos_tilt = params.max_tilt.cos();
+    // Every candidate's patch is read from columns of the cloud built once, not from a scan
+    // of the whole cloud per candidate; the patch's points come in the cloud's order, so the
+    // plane fitted to them is the one a scan gives.
+    let grid = ColumnGrid::new(points, params.cell);
+    let reach = params.cup_radius + QUERY_PAD;
+    let mut patch: Vec<Point3<f64>> = Vec::new();
     for c in candidates {
         let centre = points[c];
         // Points under the lip: within the radius in xy, and near the candidate's height.
-        let patch: Vec<Point3<f64>> = points
-            .iter()
-            .filter(|p| {
-                (p.xy() - centre.xy()).norm_squared() <= r2
-                    && (p.z - centre.z).abs() <= params.cup_radius
-            })
-            .copied()
-            .collect();
+        let under_lip = |p: &Point3<f64>| {
+            (p.xy() - centre.xy()).norm_squared() <= r2
+                && (p.z - centre.z).abs() <= params.cup_radius
+        };
+        let around = Vector2::repeat(reach);
+        patch.clear();
+        patch.extend(
+            grid.select(
+                centre.xy().coords - around,
+                centre.xy().coords + around,
+                centre.z - reach,
+                centre.z + reach,
+                under_lip,
+            )
+            .into_iter()
+            .map(|i| points[i]),
+        );
         if patch.len() < params.min_points {
             continue;
         }
