@@ -14,6 +14,7 @@ mod subset_reader;
 mod tree_builder;
 mod tree_file;
 mod tree_loader;
+mod yaml_arena;
 mod yaml_node;
 
 pub(crate) use diagnostic::did_you_mean;

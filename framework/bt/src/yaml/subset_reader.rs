@@ -13,8 +13,11 @@
 //! collections, complex keys, implicit nulls, duplicate keys and deep nesting. It never
 //! reports an error: every error (and its position) comes from the full parser.
 
+use std::borrow::Cow;
+
+use super::Position;
+use super::yaml_arena::{ArenaBuilder, Slot, Value, YamlTree};
 use super::yaml_node::resolve_plain;
-use super::{Position, YamlNode, YamlValue};
 
 /// Deepest nesting the reader follows before it leaves the file to the full parser (whose
 /// own limits then apply).
@@ -33,7 +36,7 @@ struct Line<'a> {
 }
 
 /// Reads `text` if it is written in the common subset, `None` if the full parser must.
-pub(super) fn read_common_subset(text: &str) -> Option<YamlNode> {
+pub(super) fn read_common_subset(text: &str) -> Option<YamlTree<'_>> {
     // Tabs, carriage returns and control characters are left to the full parser; so are the
     // characters some YAML versions read as line breaks or a byte-order mark, and those YAML
     // does not allow at all.
@@ -75,25 +78,29 @@ pub(super) fn read_common_subset(text: &str) -> Option<YamlNode> {
         }
     }
     let mut reader = SubsetReader {
+        arena: ArenaBuilder::with_capacity(lines.len() * 2),
         lines,
         next: 0,
         pending: None,
         depth: 0,
     };
-    let mut root = reader.block()?;
+    let root = reader.block()?;
     if reader.peek().is_some() {
         return None;
     }
+    let mut tree = reader.arena.finish(root);
     if !ascii {
         let raw: Vec<&str> = text.split('\n').collect();
-        to_char_columns(&mut root, &raw);
+        for slot in tree.slots_mut() {
+            to_char_column(slot, &raw);
+        }
     }
-    Some(root)
+    Some(tree)
 }
 
 /// Positions count characters, not bytes: the reader works in bytes, so the columns of the
 /// nodes on lines with non-ASCII text are converted once the tree is built.
-fn to_char_columns(node: &mut YamlNode, raw: &[&str]) {
+fn to_char_column(node: &mut Slot<'_>, raw: &[&str]) {
     let line = raw[node.position.line as usize - 1];
     if !line.is_ascii() {
         let byte = node.position.column as usize - 1;
@@ -102,19 +109,12 @@ fn to_char_columns(node: &mut YamlNode, raw: &[&str]) {
             .map_or(byte, |prefix| prefix.chars().count());
         node.position.column = u32::try_from(chars + 1).unwrap_or(u32::MAX);
     }
-    match &mut node.value {
-        YamlValue::Seq(items) => items.iter_mut().for_each(|n| to_char_columns(n, raw)),
-        YamlValue::Map(entries) => entries.iter_mut().for_each(|(k, v)| {
-            to_char_columns(k, raw);
-            to_char_columns(v, raw);
-        }),
-        _ => {}
-    }
 }
 
 /// The lines and where the reader is among them. `pending` is the rest of a sequence entry's
 /// line (`- key: value`), read as a line of its own indented to where it starts.
 struct SubsetReader<'a> {
+    arena: ArenaBuilder<'a>,
     lines: Vec<Line<'a>>,
     next: usize,
     pending: Option<Line<'a>>,
@@ -133,7 +133,7 @@ impl<'a> SubsetReader<'a> {
     }
 
     /// The block node that starts at the current line.
-    fn block(&mut self) -> Option<YamlNode> {
+    fn block(&mut self) -> Option<Slot<'a>> {
         let line = self.peek()?;
         self.depth += 1;
         if self.depth > MAX_DEPTH {
@@ -143,7 +143,7 @@ impl<'a> SubsetReader<'a> {
             self.sequence(line)
         } else if mapping_key(line.text).is_none() {
             self.advance();
-            inline_value(line.text, line.number, line.indent + 1)
+            inline_value(&mut self.arena, line.text, line.number, line.indent + 1)
         } else {
             self.mapping(line)
         };
@@ -152,9 +152,9 @@ impl<'a> SubsetReader<'a> {
     }
 
     /// A block sequence: `- item` lines at one indentation.
-    fn sequence(&mut self, first: Line<'a>) -> Option<YamlNode> {
+    fn sequence(&mut self, first: Line<'a>) -> Option<Slot<'a>> {
         let indent = first.indent;
-        let mut items = Vec::new();
+        let start = self.arena.work.len();
         while let Some(line) = self.peek().filter(|l| l.indent >= indent) {
             if line.indent > indent || !is_entry(line.text) {
                 return None;
@@ -171,15 +171,21 @@ impl<'a> SubsetReader<'a> {
                     text: rest,
                 });
             }
-            items.push(self.block()?);
+            let item = self.block()?;
+            self.arena.work.push(item);
         }
-        Some(node(YamlValue::Seq(items), first.number, first.indent + 1))
+        let (items, len) = self.arena.close(start);
+        Some(node(
+            Value::Seq { first: items, len },
+            first.number,
+            first.indent + 1,
+        ))
     }
 
     /// A block mapping: `key: value` or `key:` (and the block below) lines at one indentation.
-    fn mapping(&mut self, first: Line<'a>) -> Option<YamlNode> {
+    fn mapping(&mut self, first: Line<'a>) -> Option<Slot<'a>> {
         let indent = first.indent;
-        let mut entries: Vec<(YamlNode, YamlNode)> = Vec::new();
+        let start = self.arena.work.len();
         while let Some(line) = self.peek().filter(|l| l.indent >= indent) {
             if line.indent > indent {
                 return None;
@@ -190,7 +196,7 @@ impl<'a> SubsetReader<'a> {
                 return None;
             }
             let key = node(resolve_plain(key_text), line.number, indent + 1);
-            let key = string_key(key, &entries)?;
+            let key = string_key(key, &self.arena.work[start..])?;
             self.advance();
             let after = &line.text[key_end + 1..];
             let rest = after.trim_start_matches(' ');
@@ -201,20 +207,25 @@ impl<'a> SubsetReader<'a> {
                 self.block()?
             } else {
                 let column = indent + key_end + 1 + (after.len() - rest.len()) + 1;
-                inline_value(rest, line.number, column)?
+                inline_value(&mut self.arena, rest, line.number, column)?
             };
-            entries.push((key, value));
+            self.arena.work.push(key);
+            self.arena.work.push(value);
         }
+        let (entries, len) = self.arena.close(start);
         Some(node(
-            YamlValue::Map(entries),
+            Value::Map {
+                first: entries,
+                len: len / 2,
+            },
             first.number,
             first.indent + 1,
         ))
     }
 }
 
-fn node(value: YamlValue, line: u32, column: usize) -> YamlNode {
-    YamlNode {
+fn node(value: Value<'_>, line: u32, column: usize) -> Slot<'_> {
+    Slot {
         value,
         position: Position {
             line,
@@ -250,11 +261,16 @@ fn starts_with_indicator(text: &str) -> bool {
 
 /// A value that fills the rest of its line: a quoted or plain scalar, or a one-line flow
 /// collection of scalars, optionally followed by a comment.
-fn inline_value(text: &str, line: u32, column: usize) -> Option<YamlNode> {
+fn inline_value<'a>(
+    arena: &mut ArenaBuilder<'a>,
+    text: &'a str,
+    line: u32,
+    column: usize,
+) -> Option<Slot<'a>> {
     let (value, used) = match text.as_bytes()[0] {
         b'"' | b'\'' => quoted(text)?,
-        b'{' => flow_mapping(text, line, column)?,
-        b'[' => flow_sequence(text, line, column)?,
+        b'{' => flow_mapping(arena, text, line, column)?,
+        b'[' => flow_sequence(arena, text, line, column)?,
         _ => {
             let end = text.find(" #").unwrap_or(text.len());
             let plain = text[..end].trim_end_matches(' ');
@@ -270,18 +286,22 @@ fn inline_value(text: &str, line: u32, column: usize) -> Option<YamlNode> {
         .then(|| node(value, line, column))
 }
 
-/// A mapping key that is a plain string not already in `entries` (other keys, and the
-/// duplicate-key error, are left to the full parser).
-fn string_key(key: YamlNode, entries: &[(YamlNode, YamlNode)]) -> Option<YamlNode> {
-    let YamlValue::Str(name) = &key.value else {
+/// A mapping key that is a plain string not already among `entries` (keys and values in
+/// turn; other keys, and the duplicate-key error, are left to the full parser).
+fn string_key<'a>(key: Slot<'a>, entries: &[Slot<'a>]) -> Option<Slot<'a>> {
+    let Value::Str(name) = &key.value else {
         return None;
     };
-    (!entries.iter().any(|(k, _)| k.as_str() == Some(name))).then_some(key)
+    (!entries
+        .iter()
+        .step_by(2)
+        .any(|k| matches!(&k.value, Value::Str(other) if other == name)))
+    .then_some(key)
 }
 
 /// A one-line quoted scalar at the start of `text`: its string and the bytes it used. Escapes
 /// (other than single quotes' `''`) are left to the full parser.
-fn quoted(text: &str) -> Option<(YamlValue, usize)> {
+fn quoted(text: &str) -> Option<(Value<'_>, usize)> {
     let quote = text.as_bytes()[0];
     let body = &text[1..];
     if quote == b'"' {
@@ -289,7 +309,12 @@ fn quoted(text: &str) -> Option<(YamlValue, usize)> {
         if body[..end].contains('\\') {
             return None;
         }
-        return Some((YamlValue::Str(body[..end].to_string()), end + 2));
+        return Some((Value::Str(Cow::Borrowed(&body[..end])), end + 2));
+    }
+    let end = body.find('\'')?;
+    if !body[end + 1..].starts_with('\'') {
+        // No `''` in it: the scalar is the text between the quotes.
+        return Some((Value::Str(Cow::Borrowed(&body[..end])), end + 2));
     }
     let mut value = String::new();
     let mut rest = body;
@@ -300,14 +325,17 @@ fn quoted(text: &str) -> Option<(YamlValue, usize)> {
             value.push('\'');
             rest = &rest[end + 2..];
         } else {
-            return Some((YamlValue::Str(value), text.len() - rest.len() + end + 1));
+            return Some((
+                Value::Str(Cow::Owned(value)),
+                text.len() - rest.len() + end + 1,
+            ));
         }
     }
 }
 
 /// A scalar inside a flow collection at the start of `text` (after spaces), ending before
 /// one of `stop`: its value, its offset in `text` and the bytes used up to its end.
-fn flow_scalar(text: &str, stop: &[char]) -> Option<(YamlValue, usize, usize)> {
+fn flow_scalar<'a>(text: &'a str, stop: &[char]) -> Option<(Value<'a>, usize, usize)> {
     let start = text.len() - text.trim_start_matches(' ').len();
     let rest = &text[start..];
     if rest.starts_with(['"', '\'']) {
@@ -330,15 +358,23 @@ fn punctuation(text: &str, from: usize, expected: &[u8]) -> Option<(u8, usize)> 
 }
 
 /// `{ key: value, ... }` of scalars on one line.
-fn flow_mapping(text: &str, line: u32, column: usize) -> Option<(YamlValue, usize)> {
-    let mut entries: Vec<(YamlNode, YamlNode)> = Vec::new();
+fn flow_mapping<'a>(
+    arena: &mut ArenaBuilder<'a>,
+    text: &'a str,
+    line: u32,
+    column: usize,
+) -> Option<(Value<'a>, usize)> {
+    let start = arena.work.len();
     let mut at = 1;
     if let Some((_, after)) = punctuation(text, at, b"}") {
-        return Some((YamlValue::Map(entries), after));
+        return Some((Value::Map { first: 0, len: 0 }, after));
     }
     loop {
         let (key, key_start, key_end) = flow_scalar(&text[at..], &[':', ',', '{', '}', ']'])?;
-        let key = string_key(node(key, line, column + at + key_start), &entries)?;
+        let key = string_key(
+            node(key, line, column + at + key_start),
+            &arena.work[start..],
+        )?;
         // The key's `:` must follow it directly and be followed by a space.
         if !text[at + key_end..].starts_with(": ") {
             return None;
@@ -347,30 +383,44 @@ fn flow_mapping(text: &str, line: u32, column: usize) -> Option<(YamlValue, usiz
         let (value, value_start, value_end) = flow_scalar(&text[at..], &[',', '}', ']'])?;
         let value = node(value, line, column + at + value_start);
         at += value_end;
-        entries.push((key, value));
+        arena.work.push(key);
+        arena.work.push(value);
         let (byte, after) = punctuation(text, at, b",}")?;
         at = after;
         if byte == b'}' {
-            return Some((YamlValue::Map(entries), at));
+            let (first, len) = arena.close(start);
+            return Some((
+                Value::Map {
+                    first,
+                    len: len / 2,
+                },
+                at,
+            ));
         }
     }
 }
 
 /// `[ item, ... ]` of scalars on one line.
-fn flow_sequence(text: &str, line: u32, column: usize) -> Option<(YamlValue, usize)> {
-    let mut items = Vec::new();
+fn flow_sequence<'a>(
+    arena: &mut ArenaBuilder<'a>,
+    text: &'a str,
+    line: u32,
+    column: usize,
+) -> Option<(Value<'a>, usize)> {
+    let first_item = arena.work.len();
     let mut at = 1;
     if let Some((_, after)) = punctuation(text, at, b"]") {
-        return Some((YamlValue::Seq(items), after));
+        return Some((Value::Seq { first: 0, len: 0 }, after));
     }
     loop {
         let (value, start, end) = flow_scalar(&text[at..], &[',', '}', ']'])?;
-        items.push(node(value, line, column + at + start));
+        arena.work.push(node(value, line, column + at + start));
         at += end;
         let (byte, after) = punctuation(text, at, b",]")?;
         at = after;
         if byte == b']' {
-            return Some((YamlValue::Seq(items), at));
+            let (first, len) = arena.close(first_item);
+            return Some((Value::Seq { first, len }, at));
         }
     }
 }
@@ -391,9 +441,10 @@ mod tests {
 
     /// Whenever the subset reader reads a text, the full parser reads it too, to the same tree.
     fn agrees(text: &str) -> Result<bool, String> {
-        let Some(node) = read_common_subset(text) else {
+        let Some(tree) = read_common_subset(text) else {
             return Ok(false);
         };
+        let node = tree.to_yaml_node();
         match full(text) {
             Some(expected) if expected == format!("{node:?}") => Ok(true),
             Some(expected) => Err(format!("{text:?}\nsubset: {node:?}\nfull:   {expected}")),

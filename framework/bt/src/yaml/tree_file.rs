@@ -1,7 +1,8 @@
 //! The tree file format: `main`, `include`, `plugins`, `trees`, and nodes written as
 //! one-key mappings (`Sequence: {children: [...]}`) or bare strings (`AlwaysSuccess`).
 
-use super::{Diagnostic, Position, YamlNode, YamlValue, did_you_mean};
+use super::yaml_arena::{Node, Value, YamlTree};
+use super::{Diagnostic, Position, YamlNode, did_you_mean};
 use crate::PortSource;
 
 /// The top-level keys of a tree file.
@@ -79,29 +80,38 @@ impl NodeAst {
 
 /// Reads the top level of a file, collecting every mistake into `errors`.
 pub fn read_tree_file(root: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>) -> TreeFile {
+    read_file_tree(YamlTree::from_node(root).root(), file, errors)
+}
+
+/// [`read_tree_file`] over the tree the loader reads (borrowed from the file's text).
+pub(super) fn read_file_tree(
+    root: Node<'_, '_>,
+    file: &str,
+    errors: &mut Vec<Diagnostic>,
+) -> TreeFile {
     let mut out = TreeFile::default();
-    let YamlValue::Map(entries) = &root.value else {
+    if !matches!(root.value(), Value::Map { .. }) {
         errors.push(Diagnostic::new(
             file,
-            root.position,
+            root.position(),
             format!(
                 "expected a mapping with `main` and `trees`, found {}",
                 root.describe()
             ),
         ));
         return out;
-    };
-    for (key, value) in entries {
+    }
+    for (key, value) in root.entries() {
         let Some(name) = key.as_str() else {
-            errors.push(Diagnostic::new(file, key.position, "expected a key name"));
+            errors.push(Diagnostic::new(file, key.position(), "expected a key name"));
             continue;
         };
         match name {
             "main" => match value.as_str() {
-                Some(m) => out.main = Some((m.to_string(), value.position)),
+                Some(m) => out.main = Some((m.to_string(), value.position())),
                 None => errors.push(Diagnostic::new(
                     file,
-                    value.position,
+                    value.position(),
                     format!("`main` names the tree to run: expected a tree name, found {}", value.describe()),
                 )),
             },
@@ -113,17 +123,17 @@ pub fn read_tree_file(root: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>)
                     out.plugins = list;
                 }
             }
-            "trees" => match &value.value {
-                YamlValue::Map(trees) => {
-                    for (tree_key, tree_node) in trees {
+            "trees" => match value.value() {
+                Value::Map { .. } => {
+                    for (tree_key, tree_node) in value.entries() {
                         match tree_key.as_str() {
                             Some(tree_name) => {
-                                let ast = read_node(tree_node, file, errors);
-                                out.trees.push((tree_name.to_string(), tree_key.position, ast));
+                                let ast = read_node_in(tree_node, file, errors);
+                                out.trees.push((tree_name.to_string(), tree_key.position(), ast));
                             }
                             None => errors.push(Diagnostic::new(
                                 file,
-                                tree_key.position,
+                                tree_key.position(),
                                 "expected a tree name",
                             )),
                         }
@@ -131,13 +141,13 @@ pub fn read_tree_file(root: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>)
                 }
                 _ => errors.push(Diagnostic::new(
                     file,
-                    value.position,
+                    value.position(),
                     format!("`trees` maps tree names to nodes: expected a mapping, found {}", value.describe()),
                 )),
             },
             other => errors.push(Diagnostic::new(
                 file,
-                key.position,
+                key.position(),
                 format!(
                     "unknown key `{other}` (expected one of `main`, `include`, `plugins`, `trees`){}",
                     did_you_mean(crate::registry::nearest(other, FILE_KEYS))
@@ -149,20 +159,20 @@ pub fn read_tree_file(root: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>)
 }
 
 fn string_list(
-    value: &YamlNode,
+    value: Node<'_, '_>,
     key: &str,
     file: &str,
     errors: &mut Vec<Diagnostic>,
 ) -> Vec<(String, Position)> {
-    match &value.value {
-        YamlValue::Seq(items) => items
-            .iter()
+    match value.value() {
+        Value::Seq { .. } => value
+            .items()
             .filter_map(|item| match item.as_str() {
-                Some(s) => Some((s.to_string(), item.position)),
+                Some(s) => Some((s.to_string(), item.position())),
                 None => {
                     errors.push(Diagnostic::new(
                         file,
-                        item.position,
+                        item.position(),
                         format!(
                             "`{key}` entries are file paths: expected a string, found {}",
                             item.describe()
@@ -172,12 +182,12 @@ fn string_list(
                 }
             })
             .collect(),
-        YamlValue::Str(s) => vec![(s.clone(), value.position)],
-        YamlValue::Null => Vec::new(),
+        Value::Str(s) => vec![(s.to_string(), value.position())],
+        Value::Null => Vec::new(),
         _ => {
             errors.push(Diagnostic::new(
                 file,
-                value.position,
+                value.position(),
                 format!(
                     "`{key}` is a list of file paths, found {}",
                     value.describe()
@@ -201,40 +211,46 @@ fn invalid(position: Position) -> NodeAst {
 
 /// Reads one node: a bare type name, or a one-key mapping from the type to its attributes.
 pub fn read_node(node: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>) -> NodeAst {
-    match &node.value {
-        YamlValue::Str(type_name) => NodeAst {
-            type_name: type_name.clone(),
-            position: node.position,
+    read_node_in(YamlTree::from_node(node).root(), file, errors)
+}
+
+fn read_node_in(node: Node<'_, '_>, file: &str, errors: &mut Vec<Diagnostic>) -> NodeAst {
+    match node.value() {
+        Value::Str(type_name) => NodeAst {
+            type_name: type_name.to_string(),
+            position: node.position(),
             attributes: Vec::new(),
             children: Vec::new(),
             children_key: None,
             valid: true,
         },
-        YamlValue::Map(entries) if entries.len() == 1 => {
-            let (key, body) = &entries[0];
+        Value::Map { len: 1, .. } => {
+            let Some((key, body)) = node.entries().next() else {
+                return invalid(node.position());
+            };
             let Some(type_name) = key.as_str() else {
                 errors.push(Diagnostic::new(
                     file,
-                    key.position,
+                    key.position(),
                     "expected a node type name",
                 ));
-                return invalid(key.position);
+                return invalid(key.position());
             };
             let mut ast = NodeAst {
                 type_name: type_name.to_string(),
-                position: key.position,
+                position: key.position(),
                 attributes: Vec::new(),
                 children: Vec::new(),
                 children_key: None,
                 valid: true,
             };
-            match &body.value {
-                YamlValue::Null => {}
-                YamlValue::Map(attrs) => read_attributes(&mut ast, attrs, file, errors),
+            match body.value() {
+                Value::Null => {}
+                Value::Map { .. } => read_attributes(&mut ast, body, file, errors),
                 _ => {
                     errors.push(Diagnostic::new(
                         file,
-                        body.position,
+                        body.position(),
                         format!(
                             "expected the ports of `{type_name}` as a mapping (`port: value`), found {}",
                             body.describe()
@@ -245,60 +261,71 @@ pub fn read_node(node: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>) -> N
             }
             ast
         }
-        YamlValue::Map(entries) if entries.len() > 1 => {
-            let names: Vec<String> = entries
-                .iter()
+        Value::Map { len, .. } if *len > 1 => {
+            let names: Vec<String> = node
+                .entries()
                 .filter_map(|(k, _)| k.as_str().map(|s| format!("`{s}`")))
                 .collect();
+            let second = node
+                .entries()
+                .nth(1)
+                .map_or(node.position(), |(k, _)| k.position());
             errors.push(Diagnostic::new(
                 file,
-                entries[1].0.position,
+                second,
                 format!(
                     "a node is a mapping with one key, its type; found {} keys ({}): indent the ports under the type",
-                    entries.len(),
+                    len,
                     names.join(", ")
                 ),
             ));
-            invalid(node.position)
+            invalid(node.position())
         }
         _ => {
             errors.push(Diagnostic::new(
                 file,
-                node.position,
+                node.position(),
                 format!(
                     "expected a node (a type name, or `Type: {{ports}}`), found {}",
                     node.describe()
                 ),
             ));
-            invalid(node.position)
+            invalid(node.position())
         }
     }
 }
 
 fn read_attributes(
     ast: &mut NodeAst,
-    attrs: &[(YamlNode, YamlNode)],
+    attrs: Node<'_, '_>,
     file: &str,
     errors: &mut Vec<Diagnostic>,
 ) {
-    for (key, value) in attrs {
+    for (key, value) in attrs.entries() {
         let Some(name) = key.as_str() else {
-            errors.push(Diagnostic::new(file, key.position, "expected a port name"));
+            errors.push(Diagnostic::new(
+                file,
+                key.position(),
+                "expected a port name",
+            ));
             ast.valid = false;
             continue;
         };
         match name {
             "children" => {
-                ast.children_key = Some((ChildrenKey::Children, key.position));
-                match &value.value {
-                    YamlValue::Seq(items) => {
-                        ast.children = items.iter().map(|i| read_node(i, file, errors)).collect();
+                ast.children_key = Some((ChildrenKey::Children, key.position()));
+                match value.value() {
+                    Value::Seq { .. } => {
+                        ast.children = value
+                            .items()
+                            .map(|i| read_node_in(i, file, errors))
+                            .collect();
                     }
-                    YamlValue::Null => {}
+                    Value::Null => {}
                     _ => {
                         errors.push(Diagnostic::new(
                             file,
-                            value.position,
+                            value.position(),
                             format!("`children` is a list of nodes, found {}", value.describe()),
                         ));
                         ast.valid = false;
@@ -306,22 +333,22 @@ fn read_attributes(
                 }
             }
             "child" => {
-                ast.children_key = Some((ChildrenKey::Child, key.position));
-                ast.children = vec![read_node(value, file, errors)];
+                ast.children_key = Some((ChildrenKey::Child, key.position()));
+                ast.children = vec![read_node_in(value, file, errors)];
             }
             _ => match port_source(value) {
                 Some(source) => ast.attributes.push(Attribute {
                     key: name.to_string(),
-                    key_position: key.position,
+                    key_position: key.position(),
                     value: source,
-                    value_position: value.position,
+                    value_position: value.position(),
                     script: None,
                     typed: typed_scalar(value),
                 }),
                 None => {
                     errors.push(Diagnostic::new(
                         file,
-                        value.position,
+                        value.position(),
                         format!(
                             "port `{name}` of `{}` takes a literal or \"{{key}}\", found {}",
                             ast.type_name,
@@ -336,27 +363,29 @@ fn read_attributes(
 }
 
 /// The value of an unquoted number or boolean.
-fn typed_scalar(value: &YamlNode) -> Option<crate::Value> {
-    match value.value {
-        YamlValue::Int(i) => Some(crate::Value::Int(i)),
-        YamlValue::Float(f) => Some(crate::Value::Double(f)),
-        YamlValue::Bool(b) => Some(crate::Value::Bool(b)),
+fn typed_scalar(value: Node<'_, '_>) -> Option<crate::Value> {
+    match *value.value() {
+        Value::Int(i) => Some(crate::Value::Int(i)),
+        Value::Float(f) => Some(crate::Value::Double(f)),
+        Value::Bool(b) => Some(crate::Value::Bool(b)),
         _ => None,
     }
 }
 
 /// A scalar becomes a literal or an entry; an unquoted `{key}` (which YAML reads as a
 /// one-entry flow mapping with no value) is accepted as the entry `key` too.
-fn port_source(value: &YamlNode) -> Option<PortSource> {
-    match &value.value {
-        YamlValue::Map(entries) if entries.len() == 1 && entries[0].1.value == YamlValue::Null => {
-            entries[0]
-                .0
-                .as_str()
+fn port_source(value: Node<'_, '_>) -> Option<PortSource> {
+    match value.value() {
+        Value::Map { len: 1, .. } => {
+            let (key, entry_value) = value.entries().next()?;
+            if *entry_value.value() != Value::Null {
+                return None;
+            }
+            key.as_str()
                 .map(|k| PortSource::Entry(k.trim().to_string()))
         }
-        YamlValue::Str(s) => Some(PortSource::from_text(s)),
-        YamlValue::Null => Some(PortSource::Literal(String::new())),
+        Value::Str(s) => Some(PortSource::from_text(s)),
+        Value::Null => Some(PortSource::Literal(String::new())),
         _ => value.scalar_text().map(PortSource::Literal),
     }
 }

@@ -5,9 +5,11 @@ use std::path::{Path, PathBuf};
 
 use super::NodeAst;
 use super::node_check::{FileContext, check_node};
+use super::subset_reader::read_common_subset;
 use super::tree_builder::{SourceFile, TreeBuilder, TreeDef};
-use super::tree_file::read_tree_file;
-use super::{Diagnostic, LoadErrors, Position, did_you_mean, parse_yaml};
+use super::tree_file::{TreeFile, read_file_tree};
+use super::yaml_arena::YamlTree;
+use super::{Diagnostic, LoadErrors, Position, did_you_mean, parse_full_yaml};
 use crate::blackboard::{Blackboard, ScopeId};
 use crate::plugin::{env_plugin_path, find_plugin};
 use crate::tree::{TreeDefinition, TreeDefinitions};
@@ -377,6 +379,30 @@ fn name_the_include(error: &mut Diagnostic, included_from: &BTreeMap<String, Str
     }
 }
 
+/// Reads a file's text into its trees, `None` (with the error) when it is not valid YAML.
+/// The plain-subset reader's tree borrows the text; other files go through the full parser
+/// and are read from a view of its tree.
+fn read_file(source: &str, display: &str, errors: &mut Vec<Diagnostic>) -> Option<TreeFile> {
+    if let Some(tree) = read_common_subset(source) {
+        return Some(read_file_tree(tree.root(), display, errors));
+    }
+    match parse_full_yaml(source) {
+        Ok(root) => Some(read_file_tree(
+            YamlTree::from_node(&root).root(),
+            display,
+            errors,
+        )),
+        Err((position, message)) => {
+            errors.push(Diagnostic::new(
+                display,
+                position,
+                format!("invalid YAML: {message}"),
+            ));
+            None
+        }
+    }
+}
+
 /// Reads one file and, recursively, its includes. `stack` holds the files being read, to
 /// refuse include cycles.
 fn gather(
@@ -388,25 +414,16 @@ fn gather(
     stack: &mut Vec<(PathBuf, String)>,
 ) {
     let index = set.files.len();
-    let parsed = parse_yaml(&source);
+    let parsed = read_file(&source, &display, &mut set.errors);
     set.files.push(SourceFile {
         display: display.clone(),
         source,
     });
     set.dirs.push(dir.clone());
-    let root = match parsed {
-        Ok(root) => root,
-        Err((position, message)) => {
-            set.errors.push(Diagnostic::new(
-                &display,
-                position,
-                format!("invalid YAML: {message}"),
-            ));
-            set.unparsed = true;
-            return;
-        }
+    let Some(file) = parsed else {
+        set.unparsed = true;
+        return;
     };
-    let file = read_tree_file(&root, &display, &mut set.errors);
     if is_root {
         set.main = file.main.map(|(m, p)| (m, index, p));
     }

@@ -8,7 +8,10 @@ use std::collections::HashMap;
 
 use serde_saphyr::granit_parser::{Event, Marker, Parser, ScalarStyle};
 
+use std::borrow::Cow;
+
 use super::subset_reader::read_common_subset;
+use super::yaml_arena::{Value, owned_scalar, render_float};
 
 /// A position in a file (1-based).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -57,11 +60,7 @@ impl YamlNode {
             YamlValue::Bool(b) => Some(b.to_string()),
             YamlValue::Int(i) => Some(i.to_string()),
             YamlValue::UInt(u) => Some(u.to_string()),
-            YamlValue::Float(f) => Some(if f.fract() == 0.0 && f.abs() < 1e15 {
-                format!("{f:.1}")
-            } else {
-                f.to_string()
-            }),
+            YamlValue::Float(f) => Some(render_float(*f)),
             YamlValue::Str(s) => Some(s.clone()),
             YamlValue::Null | YamlValue::Seq(_) | YamlValue::Map(_) => None,
         }
@@ -98,38 +97,38 @@ fn position_of(marker: &Marker) -> Position {
     }
 }
 
-/// YAML 1.2 core schema resolution of a plain scalar.
-pub(super) fn resolve_plain(text: &str) -> YamlValue {
+/// YAML 1.2 core schema resolution of a plain scalar (a string borrows the text).
+pub(super) fn resolve_plain(text: &str) -> Value<'_> {
     match text {
-        "" | "~" | "null" | "Null" | "NULL" => return YamlValue::Null,
-        "true" | "True" | "TRUE" => return YamlValue::Bool(true),
-        "false" | "False" | "FALSE" => return YamlValue::Bool(false),
+        "" | "~" | "null" | "Null" | "NULL" => return Value::Null,
+        "true" | "True" | "TRUE" => return Value::Bool(true),
+        "false" | "False" | "FALSE" => return Value::Bool(false),
         ".inf" | ".Inf" | ".INF" | "+.inf" | "+.Inf" | "+.INF" => {
-            return YamlValue::Float(f64::INFINITY);
+            return Value::Float(f64::INFINITY);
         }
-        "-.inf" | "-.Inf" | "-.INF" => return YamlValue::Float(f64::NEG_INFINITY),
-        ".nan" | ".NaN" | ".NAN" => return YamlValue::Float(f64::NAN),
+        "-.inf" | "-.Inf" | "-.INF" => return Value::Float(f64::NEG_INFINITY),
+        ".nan" | ".NaN" | ".NAN" => return Value::Float(f64::NAN),
         _ => {}
     }
     let first = text.as_bytes()[0];
     if !(first.is_ascii_digit() || matches!(first, b'-' | b'+' | b'.')) {
-        return YamlValue::Str(text.to_string());
+        return Value::Str(Cow::Borrowed(text));
     }
     let digits = text.strip_prefix('+').unwrap_or(text);
     if let Some(hex) = digits.strip_prefix("0x") {
         if let Ok(v) = i64::from_str_radix(hex, 16) {
-            return YamlValue::Int(v);
+            return Value::Int(v);
         }
     } else if let Some(oct) = digits.strip_prefix("0o") {
         if let Ok(v) = i64::from_str_radix(oct, 8) {
-            return YamlValue::Int(v);
+            return Value::Int(v);
         }
     } else if digits.bytes().all(|b| b.is_ascii_digit() || b == b'-') && !digits.is_empty() {
         if let Ok(v) = digits.parse::<i64>() {
-            return YamlValue::Int(v);
+            return Value::Int(v);
         }
         if let Ok(v) = digits.parse::<u64>() {
-            return YamlValue::UInt(v);
+            return Value::UInt(v);
         }
     }
     if digits.bytes().any(|b| b.is_ascii_digit())
@@ -138,9 +137,9 @@ pub(super) fn resolve_plain(text: &str) -> YamlValue {
             .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'-' | b'+'))
         && let Ok(v) = digits.parse::<f64>()
     {
-        return YamlValue::Float(v);
+        return Value::Float(v);
     }
-    YamlValue::Str(text.to_string())
+    Value::Str(Cow::Borrowed(text))
 }
 
 enum Frame {
@@ -156,7 +155,7 @@ enum Frame {
 /// [`parse_full_yaml`].
 pub fn parse_yaml(text: &str) -> Result<YamlNode, (Position, String)> {
     match read_common_subset(text) {
-        Some(node) => Ok(node),
+        Some(tree) => Ok(tree.to_yaml_node()),
         None => parse_full_yaml(text),
     }
 }
@@ -229,7 +228,7 @@ pub fn parse_full_yaml(text: &str) -> Result<YamlNode, (Position, String)> {
             Event::Scalar(value, style, anchor, tag) => {
                 let is_str_tag = tag.as_ref().is_some_and(|t| t.suffix() == "str");
                 let value = if style == ScalarStyle::Plain && !is_str_tag {
-                    resolve_plain(&value)
+                    owned_scalar(resolve_plain(&value))
                 } else {
                     YamlValue::Str(value.into_owned())
                 };
