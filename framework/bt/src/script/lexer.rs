@@ -71,9 +71,19 @@ fn is_name_char(b: u8) -> bool {
 }
 
 /// Tokenizes `src`. The result always ends with one `End` or one `Invalid` token.
+#[cfg(test)]
 pub(super) fn tokenize(src: &str) -> Vec<Token> {
+    let mut tokens = Vec::new();
+    tokenize_into(src, &mut tokens);
+    tokens
+}
+
+/// Tokenizes `src` into `tokens` (emptied first), which ends with one `End` or one `Invalid`
+/// token: the parser hands the same vector to every script it parses.
+pub(super) fn tokenize_into(src: &str, tokens: &mut Vec<Token>) {
     let bytes = src.as_bytes();
-    let mut tokens = Vec::with_capacity(src.len() / 2 + 1);
+    tokens.clear();
+    tokens.reserve(src.len() / 2 + 1);
     let mut i = 0;
     while i < bytes.len() {
         let c = bytes[i];
@@ -123,7 +133,7 @@ pub(super) fn tokenize(src: &str) -> Vec<Token> {
         let invalid = matches!(tok, Tok::Invalid(_));
         tokens.push(Token { tok, start, end: i });
         if invalid {
-            return tokens;
+            return;
         }
     }
     tokens.push(Token {
@@ -131,7 +141,6 @@ pub(super) fn tokenize(src: &str) -> Vec<Token> {
         start: bytes.len(),
         end: bytes.len(),
     });
-    tokens
 }
 
 fn unexpected_character_message(ch: char) -> String {

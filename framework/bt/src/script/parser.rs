@@ -22,7 +22,10 @@
 //! runs).
 
 use super::ast::{AssignOp, BinaryOp, ChainLink, CompareOp, Expr, UnaryOp};
-use super::lexer::{Tok, Token, tokenize};
+use std::cell::Cell;
+use std::sync::Arc;
+
+use super::lexer::{Tok, Token, tokenize_into};
 use super::{ScriptError, ScriptValue};
 
 const ASSIGNMENT_BP: u8 = 2;
@@ -39,39 +42,72 @@ pub(super) const MAX_NESTING: u32 = 128;
 /// level: this bounds the evaluator's stack while letting long flat sums through.
 pub(super) const MAX_DEPTH: u32 = 1024;
 
+/// Most tokens a kept token buffer may hold: a huge script's buffer is not kept.
+const KEPT_TOKENS: usize = 4096;
+
+thread_local! {
+    /// The token buffer of the last script parsed on this thread, reused by the next: a tree
+    /// loader parses one script per scripted node.
+    static TOKENS: Cell<Vec<Token>> = const { Cell::new(Vec::new()) };
+}
+
+/// The statements of a script, each with the byte offset where it starts.
+pub(super) type Statements = Arc<[(usize, Expr)]>;
+
 /// Parses a whole script into its statements, each with the byte offset where it starts.
-pub(super) fn parse_statements(src: &str) -> Result<Vec<(usize, Expr)>, ScriptError> {
+pub(super) fn parse_statements(src: &str) -> Result<Statements, ScriptError> {
+    let mut tokens = TOKENS.take();
+    tokenize_into(src, &mut tokens);
     let mut parser = Parser {
         src,
-        tokens: tokenize(src),
+        tokens,
         pos: 0,
         recursion: 0,
     };
-    if parser.peek().tok == Tok::End {
-        return Err(ScriptError::new(
-            0,
-            "empty script: expected at least one statement",
-        ));
+    let result = parser.statements();
+    let mut tokens = parser.tokens;
+    if tokens.capacity() <= KEPT_TOKENS {
+        tokens.clear();
+        TOKENS.set(tokens);
     }
-    let mut statements = Vec::new();
-    loop {
+    result
+}
+
+impl Parser<'_> {
+    fn statements(&mut self) -> Result<Statements, ScriptError> {
+        let parser = self;
+        if parser.peek().tok == Tok::End {
+            return Err(ScriptError::new(
+                0,
+                "empty script: expected at least one statement",
+            ));
+        }
         let start = parser.peek().start;
         let (statement, _) = parser.expression(0)?;
-        statements.push((start, statement));
-        match parser.peek().tok {
-            Tok::End => break,
-            Tok::Semicolon => {
-                while parser.peek().tok == Tok::Semicolon {
-                    parser.advance();
-                }
-                if parser.peek().tok == Tok::End {
-                    break;
-                }
-            }
-            _ => return Err(parser.missing_separator()),
+        if parser.peek().tok == Tok::End {
+            // One statement, the usual script: no vector to build and copy.
+            return Ok(Arc::new([(start, statement)]));
         }
+        let mut statements = vec![(start, statement)];
+        loop {
+            match parser.peek().tok {
+                Tok::End => break,
+                Tok::Semicolon => {
+                    while parser.peek().tok == Tok::Semicolon {
+                        parser.advance();
+                    }
+                    if parser.peek().tok == Tok::End {
+                        break;
+                    }
+                }
+                _ => return Err(parser.missing_separator()),
+            }
+            let start = parser.peek().start;
+            let (statement, _) = parser.expression(0)?;
+            statements.push((start, statement));
+        }
+        Ok(statements.into())
     }
-    Ok(statements)
 }
 
 struct Parser<'s> {

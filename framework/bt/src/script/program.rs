@@ -44,7 +44,7 @@ impl Script {
         let statements = parse_statements(src)?;
         Ok(Script {
             source: src.into(),
-            statements: statements.into(),
+            statements,
         })
     }
 
@@ -95,10 +95,16 @@ impl Script {
     /// ```
     pub fn variables(&self) -> Vec<VariableUse<'_>> {
         let mut uses = Vec::new();
-        for (_, statement) in self.statements.iter() {
-            collect(statement, &mut uses);
-        }
+        self.variables_into(&mut uses);
         uses
+    }
+
+    /// [`Script::variables`] appended to `out`: a loader checking every script of a tree
+    /// reuses one vector.
+    pub(crate) fn variables_into<'s>(&'s self, out: &mut Vec<VariableUse<'s>>) {
+        for (_, statement) in self.statements.iter() {
+            collect(statement, out);
+        }
     }
 
     /// The source text the script was parsed from.

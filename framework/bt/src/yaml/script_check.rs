@@ -13,13 +13,14 @@ use crate::blackboard::{Blackboard, ScopeId};
 use crate::port::ValueKind;
 use crate::script::{Access, ScriptType};
 
-/// One script of the built tree, with where it was written.
-pub(crate) struct PlacedScript {
+/// One script of the built tree, with where it was written (borrowed from the checked
+/// trees: a tree of scripts would otherwise copy each attribute's name once more).
+pub(crate) struct PlacedScript<'a> {
     pub scope: ScopeId,
-    pub script: Script,
+    pub script: &'a Script,
     pub file: usize,
     pub position: Position,
-    pub attribute: String,
+    pub attribute: &'a str,
 }
 
 fn describe(t: ScriptType) -> &'static str {
@@ -38,13 +39,16 @@ fn conflicts(_t: ScriptType, kind: ValueKind, parses_strings: bool) -> bool {
 
 /// Reports every assignment whose value's type cannot go into the entry it names.
 pub(crate) fn check_script_types(
-    scripts: &[PlacedScript],
+    scripts: &[PlacedScript<'_>],
     blackboard: &Blackboard,
     files: &[SourceFile],
     errors: &mut Vec<Diagnostic>,
 ) {
+    let mut uses = Vec::new();
     for placed in scripts {
-        for var in placed.script.variables() {
+        uses.clear();
+        placed.script.variables_into(&mut uses);
+        for var in uses.iter().copied() {
             let (Some(t), Access::Create | Access::Write) = (var.value_type, var.access) else {
                 continue;
             };

@@ -40,13 +40,17 @@ pub(super) fn read_common_subset(text: &str) -> Option<YamlTree<'_>> {
     // Tabs, carriage returns and control characters are left to the full parser; so are the
     // characters some YAML versions read as line breaks or a byte-order mark, and those YAML
     // does not allow at all.
-    let mut ascii = true;
-    for &b in text.as_bytes() {
-        if (b < b' ' && b != b'\n') || b == 0x7f {
+    // Checked a block at a time without stopping early, which the compiler vectorises (the
+    // byte-by-byte loop was a tenth of reading a tree file).
+    for block in text.as_bytes().chunks(64) {
+        let control = block.iter().fold(false, |found, &b| {
+            found | ((b < b' ') & (b != b'\n')) | (b == 0x7f)
+        });
+        if control {
             return None;
         }
-        ascii &= b < 0x80;
     }
+    let ascii = text.is_ascii();
     if !ascii
         && text.chars().any(|c| {
             matches!(

@@ -32,7 +32,7 @@ pub(crate) struct TreeBuilder<'a> {
     /// Trees being instantiated, to refuse a subtree that contains itself.
     pub stack: Vec<String>,
     /// Every parsed script of the built nodes, for the type check after the build.
-    pub scripts: Vec<super::script_check::PlacedScript>,
+    pub scripts: Vec<super::script_check::PlacedScript<'a>>,
 }
 
 /// A SubTree's literal remapping as BehaviorTree.CPP 4.10 stores it: text that is wholly an
@@ -97,10 +97,11 @@ impl Behavior for Failed {
     }
 }
 
-impl TreeBuilder<'_> {
+impl<'a> TreeBuilder<'a> {
     /// Instantiates tree `name` in `scope`.
     pub fn build_tree(&mut self, name: &str, scope: ScopeId, path: &str) -> Option<TreeNode> {
-        let def = self.trees.get(name)?;
+        let trees = self.trees;
+        let def = trees.get(name)?;
         self.stack.push(name.to_string());
         let node = self.build_node(&def.ast, def.file, scope, path, 0);
         self.stack.pop();
@@ -127,7 +128,7 @@ impl TreeBuilder<'_> {
 
     fn build_node(
         &mut self,
-        ast: &NodeAst,
+        ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
         parent: &str,
@@ -163,7 +164,7 @@ impl TreeBuilder<'_> {
     /// Builds node `id` (already in the node table) and its children under `path`.
     fn instantiate(
         &mut self,
-        ast: &NodeAst,
+        ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
         path: &str,
@@ -218,10 +219,10 @@ impl TreeBuilder<'_> {
             if let Some(script) = &attribute.script {
                 self.scripts.push(super::script_check::PlacedScript {
                     scope,
-                    script: script.clone(),
+                    script,
                     file,
                     position: attribute.value_position,
-                    attribute: attribute.key.clone(),
+                    attribute: &attribute.key,
                 });
             }
         }
@@ -242,7 +243,7 @@ impl TreeBuilder<'_> {
 
     fn build_subtree(
         &mut self,
-        ast: &NodeAst,
+        ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
         path: &str,
