@@ -82,7 +82,7 @@ pub(super) fn read_common_subset(text: &str) -> Option<YamlTree<'_>> {
         }
     }
     let mut reader = SubsetReader {
-        arena: ArenaBuilder::with_capacity(lines.len() * 2),
+        arena: ArenaBuilder::with_capacity(lines.len() * 4),
         lines,
         next: 0,
         pending: None,

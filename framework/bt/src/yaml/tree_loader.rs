@@ -257,12 +257,15 @@ impl TreeLoader {
                 return None;
             }
         };
+        // The main tree's node count sizes the node table (subtrees may add to it): growing
+        // it step by step copied it several times.
+        let nodes = set.trees.get(&main).map_or(0, |d| d.ast.count());
         let mut builder = TreeBuilder {
             registry: &self.registry,
             trees: &set.trees,
             files: &set.files,
             blackboard: self.blackboard(),
-            nodes: Vec::new(),
+            nodes: Vec::with_capacity(nodes),
             errors: Vec::new(),
             stack: Vec::new(),
             scripts: Vec::new(),
