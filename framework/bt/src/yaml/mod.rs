@@ -5,7 +5,10 @@
 //! serde-saphyr (typed assets use its `Spanned<T>`); trees have a dynamic shape (node types
 //! are keys), so [`parse_yaml`] builds a generic [`YamlNode`] from the events of
 //! serde-saphyr's parser (`granit_parser`), each of which carries its span. A serde visitor
-//! wrapping every value in `Spanned` did the same at twice the cost. See the crate README.
+//! wrapping every value in `Spanned` did the same at twice the cost. The loader itself reads
+//! tree files from a borrowed arena (`yaml_arena`): the plain-subset reader builds it from the
+//! text without copying strings, and the full parser's `YamlNode` tree is viewed the same way.
+//! See the crate README.
 
 mod diagnostic;
 mod node_check;
