@@ -14,10 +14,11 @@
 //!
 //! - [`choose_pick_motion`]: which pick motion the arm runs (square, tilted, or by a side face);
 //!   [`next_target`]: the next target of `Â_goal` from what the target bin shows;
-//!   [`home_steps`]: the way home, out of the cameras' view.
+//!   [`home_steps`]: the way home, out of the cameras' view;
+//!   [`check_release_in_place`]: whether the held object may be let go where the arm is.
 //!
-//! Its nodes ([`nodes`]: `Pick`, `Transfer`, `Release`, `DropAbove`, `LocallyGraspablePoint`,
-//! `NextTarget`, `MoveHome`) are registered by [`register`]. Each is a thin wrapper: it reads its
+//! Its nodes ([`nodes`]: `Pick`, `Transfer`, `Release`, `DropAbove`, `ReleaseInPlace`,
+//! `LocallyGraspablePoint`, `NextTarget`, `MoveHome`) are registered by [`register`]. Each is a thin wrapper: it reads its
 //! ports, calls the functions above and runs their steps on the tree's `Workcell` (the motions
 //! as `MotionAction`s of the workcell crate), counting picks, failed picks and transfers; a
 //! failure leaves its kind on the `reason` port.
@@ -32,6 +33,7 @@ mod pick_choice;
 mod pick_motion;
 mod pick_steps;
 mod place_steps;
+mod release_in_place;
 mod release_pose;
 mod target_choice;
 #[cfg(test)]
@@ -48,6 +50,7 @@ pub use pick_choice::{PickRequest, choose_pick_motion, highest_rim, object_yaw, 
 pub use pick_motion::{PickMotion, PickParams, tool_rotation_facing};
 pub use pick_steps::{StepSpeeds, over_pick_pose, pick_steps, planned_pick_steps};
 pub use place_steps::{drop_steps, release_steps, retreat_step, transfer_steps};
+pub use release_in_place::{InPlaceRefusal, check_release_in_place, release_in_place_steps};
 pub use release_pose::release_tool_pose;
 pub use target_choice::{BinView, next_target, target_after};
 pub use transit_planner::TransitPlanner;
@@ -56,12 +59,13 @@ use tightpack_bt::Registry;
 use tightpack_workcell::motion_sequence::MotionAction;
 
 /// Registers this plugin's node types: `Pick`, `Transfer`, `Release`, `DropAbove`,
-/// `NextTarget`, `LocallyGraspablePoint`, `MoveHome`.
+/// `ReleaseInPlace`, `NextTarget`, `LocallyGraspablePoint`, `MoveHome`.
 pub fn register(registry: &mut Registry) {
     registry.register_stateful_action::<MotionAction<nodes::Pick>>();
     registry.register_stateful_action::<MotionAction<nodes::Transfer>>();
     registry.register_stateful_action::<MotionAction<nodes::Release>>();
     registry.register_stateful_action::<MotionAction<nodes::DropAbove>>();
+    registry.register_stateful_action::<MotionAction<nodes::ReleaseInPlace>>();
     registry.register_sync_action::<nodes::NextTarget>();
     registry.register_sync_action::<nodes::LocallyGraspablePoint>();
     registry.register_stateful_action::<MotionAction<nodes::MoveHome>>();
