@@ -5,6 +5,7 @@ use tightpack_workcell::RgbdFrame;
 use tightpack_workcell::nalgebra::{Point3, Vector3};
 use tightpack_workcell::scene::Bin;
 
+use crate::zeroed_buffers::origin_points;
 use crate::{NormalEstimation, OrganisedCloud, SensingError, estimate_organised_normals};
 
 /// How a frame is turned into the cloud that segmentation works on.
@@ -81,20 +82,36 @@ pub fn organise_frame(
             depth_len: frame.depth.len(),
         });
     }
-    let mut points = vec![Point3::origin(); w * h];
+    // Zeroed buffers: only the measured pixels are written (see `zeroed_buffers`).
+    let mut points = origin_points(w * h);
     let mut depth = vec![0.0; w * h];
     let mut valid = vec![false; w * h];
-    for r in 0..h {
-        for c in 0..w {
-            let i = r * w + c;
-            let z = frame.depth[i] as f64;
+    // The deprojection's `(u - cx) / fx` per column and `(v - cy) / fy` per row, computed
+    // once: `intr.deproject(u, v, z)` is these times `z`, the same operations in the same
+    // order.
+    let ray_x: Vec<f64> = (0..w).map(|c| (c as f64 - intr.cx) / intr.fx).collect();
+    let rows = frame
+        .depth
+        .chunks_exact(w.max(1))
+        .zip(points.chunks_exact_mut(w.max(1)))
+        .zip(depth.chunks_exact_mut(w.max(1)))
+        .zip(valid.chunks_exact_mut(w.max(1)));
+    for (r, (((measured, points), depth), valid)) in rows.enumerate() {
+        let ray_y = (r as f64 - intr.cy) / intr.fy;
+        for ((((&z, &rx), p), d), v) in measured
+            .iter()
+            .zip(&ray_x)
+            .zip(points.iter_mut())
+            .zip(depth.iter_mut())
+            .zip(valid.iter_mut())
+        {
+            let z = z as f64;
             if !(z > 0.0 && z.is_finite()) {
                 continue;
             }
-            let p = frame.base_from_camera * intr.deproject(c as f64, r as f64, z);
-            points[i] = p;
-            depth[i] = z;
-            valid[i] = keep(&p);
+            *p = frame.base_from_camera * Point3::new(rx * z, ray_y * z, z);
+            *d = z;
+            *v = keep(p);
         }
     }
     let mut cloud = OrganisedCloud {
@@ -103,7 +120,8 @@ pub fn organise_frame(
         points,
         depth,
         valid,
-        normals: vec![Vector3::zeros(); w * h],
+        // Filled by the normal estimation.
+        normals: Vec::new(),
         intrinsics: intr,
         base_from_camera: frame.base_from_camera,
     };
@@ -124,7 +142,11 @@ pub fn prepare_cloud(
     for i in 0..cloud.len() {
         if cloud.valid[i] && params.is_wall(bin, &cloud.points[i], &cloud.normals[i]) {
             cloud.valid[i] = false;
-            cloud.normals[i] = Vector3::zeros();
+            // Most wall pixels have no normal: writing the zero they hold would touch (and
+            // fault in) pages of the zeroed buffer for nothing.
+            if cloud.normals[i] != Vector3::zeros() {
+                cloud.normals[i] = Vector3::zeros();
+            }
         }
     }
     if cloud.valid_count() < params.min_points.max(1) {
@@ -133,4 +155,37 @@ pub fn prepare_cloud(
         });
     }
     Ok(cloud)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_scene;
+
+    #[test]
+    fn the_cloud_holds_each_measured_pixel_deprojected() {
+        let bin = test_scene::source_bin();
+        let preparation = CloudPreparation::default();
+        let frame = test_scene::frame(&bin, &test_scene::pile(&bin, 9, 1), true, 1);
+        let cloud = organise_frame(&frame, &preparation.normals, |p| preparation.keeps(&bin, p))
+            .expect("a cloud");
+        let (w, k) = (cloud.width, frame.intrinsics);
+        let mut measured = 0;
+        for (i, &z) in frame.depth.iter().enumerate() {
+            let z = f64::from(z);
+            if !(z > 0.0 && z.is_finite()) {
+                assert_eq!((cloud.points[i], cloud.depth[i]), (Point3::origin(), 0.0));
+                assert!(!cloud.valid[i]);
+                continue;
+            }
+            measured += 1;
+            // The per-pixel deprojection, to the bit.
+            let p = frame.base_from_camera * k.deproject((i % w) as f64, (i / w) as f64, z);
+            let bits = |p: &Point3<f64>| p.coords.map(f64::to_bits);
+            assert_eq!(bits(&cloud.points[i]), bits(&p), "pixel {i}");
+            assert_eq!(cloud.depth[i].to_bits(), z.to_bits());
+            assert_eq!(cloud.valid[i], preparation.keeps(&bin, &p));
+        }
+        assert!(measured > 10_000, "{measured} measured pixels");
+    }
 }

@@ -58,6 +58,7 @@ mod sensing_error;
 #[cfg(test)]
 mod test_scene;
 mod top_face_segments;
+mod zeroed_buffers;
 
 pub use box_scene_render::{RenderBox, render_box_scene};
 pub use cloud_preparation::{CloudPreparation, organise_frame, prepare_cloud};
