@@ -42,6 +42,7 @@ pub fn measure_depth<R: Rng + ?Sized>(
     let mut words = vec![0u8; 4 * width];
     let mut kept = vec![false; width];
     let mut normals = vec![0.0f32; width];
+    let mut rejected: Vec<(usize, u32)> = Vec::with_capacity(width);
     let sigma_on = base > 0.0 || quadratic > 0.0;
     // Every kept depth is below max_depth plus a few σ: if that many units stay below 2²²,
     // rounding can use the shift (exact there), else `round` (a libm call per pixel).
@@ -89,20 +90,24 @@ pub fn measure_depth<R: Rng + ?Sized>(
         // The axial noise of the kept pixels (0 for the others): the ziggurat's common case
         // for every pixel at once, then its rare rejections in pixel order (they draw).
         if sigma_on {
-            let mut rejected = false;
-            for ((n, &keep), word) in normals.iter_mut().zip(&kept).zip(words.chunks_exact(4)) {
+            // The rejected pixels are noted as they are met (about 1 in 80, so almost every
+            // row has some): the second pass visits only them, in pixel order.
+            rejected.clear();
+            for (u, ((n, &keep), word)) in normals
+                .iter_mut()
+                .zip(&kept)
+                .zip(words.chunks_exact(4))
+                .enumerate()
+            {
                 let bits = u32::from_le_bytes([word[0], word[1], word[2], word[3]]);
                 let (x, inside) = ziggurat.sample_inside(bits);
                 *n = if keep { x } else { 0.0 };
-                rejected |= keep & !inside;
-            }
-            if rejected {
-                for ((n, &keep), word) in normals.iter_mut().zip(&kept).zip(words.chunks_exact(4)) {
-                    let bits = u32::from_le_bytes([word[0], word[1], word[2], word[3]]);
-                    if keep && !ziggurat.sample_inside(bits).1 {
-                        *n = ziggurat.sample_outside(bits, rng);
-                    }
+                if keep & !inside {
+                    rejected.push((u, bits));
                 }
+            }
+            for &(u, bits) in &rejected {
+                normals[u] = ziggurat.sample_outside(bits, rng);
             }
         } else {
             normals.fill(0.0);
