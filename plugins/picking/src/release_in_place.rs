@@ -11,7 +11,7 @@ use tightpack_workcell::motion_sequence::MotionStep;
 use tightpack_workcell::Pose;
 use tightpack_workcell::scene::Bin;
 
-use crate::{StepSpeeds, retreat_step};
+use crate::StepSpeeds;
 
 /// Why the object may not be let go where it is.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,15 +104,15 @@ pub fn check_release_in_place(
     Ok(centre.z)
 }
 
-/// Vacuum off where the tool is, time for the object to fall and settle, the check that it
-/// left the cup, and a retreat straight up (which, if refused, leaves the object released).
-pub fn release_in_place_steps(retreat_height: f64, speeds: &StepSpeeds) -> Vec<MotionStep> {
+/// Vacuum off where the tool is, time for the object to fall and settle, and the check that
+/// it left the cup. No retreat: the arm is where every motion was refused (a retreat from such
+/// a hold meets the same singularity), and the tree's next motion takes it away.
+pub fn release_in_place_steps(speeds: &StepSpeeds) -> Vec<MotionStep> {
     vec![
         MotionStep::ExpectAttached(true),
         MotionStep::Vacuum(false),
         MotionStep::Dwell(2.0 * speeds.settle),
         MotionStep::ExpectAttached(false),
-        retreat_step(retreat_height, speeds),
     ]
 }
 
@@ -188,14 +188,13 @@ mod tests {
 
     #[test]
     fn the_steps_let_go_where_the_tool_is_and_check_the_object_left() {
-        let steps = release_in_place_steps(0.1, &StepSpeeds::default());
+        let steps = release_in_place_steps(&StepSpeeds::default());
         let names: Vec<String> = steps.iter().map(|s| format!("{s:?}")).collect();
-        assert_eq!(names[..4], [
+        assert_eq!(names, [
             "ExpectAttached(true)",
             "Vacuum(false)",
             "Dwell(0.5)",
             "ExpectAttached(false)"
         ]);
-        assert_eq!(steps.len(), 5);
     }
 }

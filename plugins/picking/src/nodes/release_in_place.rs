@@ -11,19 +11,18 @@ use tightpack_workcell::{HeldObjectInputs, Pose};
 use crate::{StepSpeeds, check_release_in_place, release_in_place_steps};
 
 /// Turns the vacuum off where the arm is, when the held object hangs over `bin` (the source
-/// bin by default) inside its walls by `inset` and at most `max_height` above its floor, waits
-/// for it to fall and retreats: the last resort when the object can be carried nowhere (a drop
+/// bin by default) inside its walls by `inset` and at most `max_height` above its floor, and
+/// waits for it to fall (the arm stays: the tree's next motion takes it away): the last resort when the object can be carried nowhere (a drop
 /// above the pile and the transit there both refused), so that it falls back into the pile
 /// instead of being carried home on the cup.
 ///
 /// - **Success**: the object left the cup over the bin (no transfer is counted).
-/// - **Failure**: `reason` is `not_over_bin` or `too_high` (nothing moved), `not_attached`
-///   (nothing was held), `still_attached`, `rejected` (the retreat; the object is released)
-///   or `hardware`.
-/// - **Running**: while the object falls and the arm retreats.
+/// - **Failure**: `reason` is `not_over_bin` or `too_high` (nothing happened),
+///   `not_attached` (nothing was held), `still_attached` or `hardware`.
+/// - **Running**: while the object falls.
 ///
 /// # Halting
-/// Stops the arm.
+/// Nothing to stop (the arm does not move); the vacuum stays as it was switched.
 ///
 /// ```yaml
 /// - ReleaseInPlace: { bin: "{source_bin}", object_from_tool: "{object_from_tool}" }
@@ -33,7 +32,6 @@ pub struct ReleaseInPlace {
     held: HeldObjectInputs,
     inset: Input<f64>,
     max_height: Input<f64>,
-    retreat_height: Input<f64>,
     failure: FailureOutputs,
 }
 
@@ -55,9 +53,6 @@ impl NodeSpec for ReleaseInPlace {
             Port::input::<f64>("max_height")
                 .default_value("0.3")
                 .description("highest the object's centre may be above the bin's floor, m"),
-            Port::input::<f64>("retreat_height")
-                .default_value("0.1")
-                .description("lift after the release, m"),
             Port::output::<String>("reason").description("why the release failed"),
             Port::output::<String>("detail").description("the failure in a sentence"),
         ]
@@ -68,7 +63,6 @@ impl NodeSpec for ReleaseInPlace {
             held: HeldObjectInputs::bind(ports)?,
             inset: ports.input("inset")?,
             max_height: ports.input("max_height")?,
-            retreat_height: ports.input("retreat_height")?,
             failure: FailureOutputs::bind(ports)?,
         })
     }
@@ -98,11 +92,8 @@ impl MotionPrimitive for ReleaseInPlace {
         ) {
             return self.failure.fail_plan(ctx, refusal.kind(), refusal);
         }
-        let speeds = StepSpeeds {
-            transit: workcell.scene.robot.cartesian_speed,
-            ..StepSpeeds::default()
-        };
-        let steps = release_in_place_steps(self.retreat_height.get(ctx)?, &speeds);
+        let speeds = StepSpeeds::default();
+        let steps = release_in_place_steps(&speeds);
         Ok(MotionPlan::Run(MotionSequence::new(steps)))
     }
 }
