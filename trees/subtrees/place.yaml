@@ -71,7 +71,13 @@ trees:
   # higher than a drop at a target so that it clears the pile; the simulated workcell seeds
   # the source bin's pose.
   DropHeld:
-    DropAbove: { target: "{@source_bin_pose}", clearance: 0.12, reason: "{reason}", detail: "{detail}" }
+    Fallback:
+      children:
+        - DropAbove: { target: "{@source_bin_pose}", clearance: 0.12, reason: "{reason}", detail: "{detail}" }
+        # red edge "drop refused" (a hold the arm cannot carry to the drop pose, as from a
+        # side face with the wrist at a joint limit): let go where the arm is, over the pile,
+        # rather than carry the object home on the cup.
+        - ReleaseInPlace: { object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }
   # V3: release at the target pose from above, no push.
   PlaceFromAbove:
     Fallback:
