@@ -8,6 +8,7 @@
 //!                [--scene S] [--ablation push-baseline|epsilon|height|correction]
 //!                [--setup bin-picking|placement] [--max-ticks T] [--resume]
 //! tightpack eval merge DIR… --out DIR
+//! tightpack eval paper --epsilon DIR… --height DIR… --push-baseline DIR… --correction DIR… --out DIR
 //! ```
 //!
 //! The output directory's files are listed in [`tightpack::evaluation`]; `docs/EVALUATION.md`
@@ -19,7 +20,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 use tightpack::episode::{Perception, WorkcellConfig};
 use tightpack::evaluation::{
-    Ablation, Setup, Shard, Sweep, SweepVariant, merge_shards, placement_variants, write_outputs,
+    Ablation, PaperStudies, Setup, Shard, Sweep, SweepVariant, merge_shards, placement_variants,
+    write_outputs, write_paper_figure,
 };
 use tightpack::faults::FaultSpec;
 use tightpack_sim::render::CameraNoise;
@@ -54,6 +56,30 @@ pub struct EvalArgs {
 enum EvalCommand {
     /// Merge the output directories of a sweep's shards (--shard K/N) into one
     Merge(MergeArgs),
+    /// Draw the paper's four simulated studies from their sweeps' directories beside the
+    /// paper's numbers: paper_studies.svg, .png and .md in --out
+    Paper(PaperArgs),
+}
+
+/// Arguments of `tightpack eval paper`: each study's sweep directories (`--ablation epsilon`
+/// and so on; several: a touching grid, then one with gaps, drawn dashed).
+#[derive(clap::Args, Debug)]
+struct PaperArgs {
+    /// `--ablation epsilon` sweep directories
+    #[arg(long, num_args = 1.., required = true)]
+    epsilon: Vec<PathBuf>,
+    /// `--ablation height` sweep directories
+    #[arg(long, num_args = 1.., required = true)]
+    height: Vec<PathBuf>,
+    /// `--ablation push-baseline` sweep directories
+    #[arg(long = "push-baseline", num_args = 1.., required = true)]
+    push_baseline: Vec<PathBuf>,
+    /// `--ablation correction` sweep directories
+    #[arg(long, num_args = 1.., required = true)]
+    correction: Vec<PathBuf>,
+    /// Where to write paper_studies.svg, paper_studies.png and paper_studies.md
+    #[arg(long)]
+    out: PathBuf,
 }
 
 /// Arguments of `tightpack eval merge`.
@@ -253,6 +279,10 @@ impl Execute for EvalArgs {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => super::fail(EXIT_LOAD_ERROR, &e),
             },
+            Some(EvalCommand::Paper(paper)) => match run_paper(&paper) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => super::fail(EXIT_LOAD_ERROR, &e),
+            },
             None => {
                 let sweep = match self.sweep.sweep() {
                     Ok(s) => s,
@@ -270,6 +300,26 @@ impl Execute for EvalArgs {
             }
         }
     }
+}
+
+fn run_paper(args: &PaperArgs) -> anyhow::Result<()> {
+    let studies = PaperStudies::read(
+        &args.epsilon,
+        &args.height,
+        &args.push_baseline,
+        &args.correction,
+    )?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    write_paper_figure(&args.out, &studies)?;
+    let table = args.out.join("paper_studies.md");
+    std::fs::write(&table, studies.table_markdown())
+        .with_context(|| format!("writing {}", table.display()))?;
+    eprintln!(
+        "the four studies beside the paper's numbers: {} (.png, .md)",
+        args.out.join("paper_studies.svg").display()
+    );
+    Ok(())
 }
 
 fn run_merge(args: &MergeArgs) -> anyhow::Result<()> {

@@ -12,10 +12,13 @@
 //! - [`write_report`] and [`write_plots`]: `report.md` and the figures in PNG and SVG.
 //! - [`write_outputs`] and [`merge_shards`]: the output directory, and `tightpack eval merge`.
 //! - [`check_resumable`] and [`read_resumable`]: `tightpack eval --resume` of a killed sweep.
+//! - [`PaperStudies`] and [`write_paper_figure`]: the four simulated studies beside the
+//!   paper's numbers (`tightpack eval paper`).
 
 mod ablation;
 mod episode_record;
 mod eval_error;
+mod paper_studies;
 mod placement_observer;
 mod placement_setup;
 mod plots;
@@ -34,7 +37,11 @@ pub use placement_observer::{PlacementObserver, PlacementStep};
 pub use placement_setup::{
     Setup, UnknownSetup, open_placement_backend, placement_tree, placement_variants,
 };
-pub use plots::{PLOT_NAMES, write_plots};
+pub use paper_studies::{
+    PAPER_BEST_HEIGHT, PAPER_CORRECTIONS_PER_PLACEMENT, PAPER_CROSSOVER_OFFSET,
+    PAPER_EPSILON_SUCCESS, PaperStudies, StudySweep,
+};
+pub use plots::{PLOT_NAMES, write_paper_figure, write_plots};
 pub use report::{report_markdown, write_report};
 pub use resume::{ResumedRecords, check_resumable, read_resumable, sweep_difference};
 pub use summary::{PerceivedSummary, SUMMARY_HEADER, Summary, SummaryRow};

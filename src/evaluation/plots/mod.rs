@@ -12,6 +12,8 @@
 //!   each placement (dashed) and after its fine corrections (solid), a panel per noise level
 //!   (the paper's Fig. "res_recall", right).
 //! - `ablation` (ablations only): success and recall at 1 cm over the ablation's parameter.
+//! - `paper_studies` (`tightpack eval paper`, from the four studies' sweeps): ε, h, constant
+//!   offset against adaptive push and fine correction, our curves beside the paper's numbers.
 //!
 //! Text is drawn with DejaVu Sans shipped in `assets/fonts/` (ab_glyph), so the bitmap
 //! backend needs no system font library.
@@ -21,10 +23,11 @@ use std::sync::OnceLock;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{EpisodeRecord, EvalError, Summary, SummaryRow, Sweep};
+use super::{EpisodeRecord, EvalError, PaperStudies, Summary, SummaryRow, Sweep};
 
 mod bar_charts;
 mod curves;
+mod paper_figure;
 
 use bar_charts::{actions, adi, success_volumetric};
 use curves::{ablation, adi_per_placement, pose_recall};
@@ -82,6 +85,7 @@ enum Figure<'a> {
     Adi(&'a Summary, &'a [EpisodeRecord]),
     AdiPerPlacement(&'a Summary, &'a [EpisodeRecord]),
     Ablation(&'a Summary, &'a str),
+    PaperStudies(&'a PaperStudies),
 }
 
 impl Figure<'_> {
@@ -93,6 +97,7 @@ impl Figure<'_> {
             Figure::Adi(s, records) => adi(area, s, records),
             Figure::AdiPerPlacement(s, records) => adi_per_placement(area, s, records),
             Figure::Ablation(s, x_name) => ablation(area, s, x_name),
+            Figure::PaperStudies(studies) => paper_figure::paper_figure(area, studies),
         }
     }
 }
@@ -106,6 +111,7 @@ fn write_both(dir: &Path, name: &str, figure: &Figure<'_>) -> Result<(), EvalErr
     // The three-panel bar chart gets more width.
     let size = match figure {
         Figure::SuccessVolumetric(_) => (1800, SIZE.1),
+        Figure::PaperStudies(_) => paper_figure::PAPER_FIGURE_SIZE,
         _ => SIZE,
     };
     let plot_err = |message: String| EvalError::Plot {
@@ -174,4 +180,10 @@ pub fn write_plots(
         write_both(dir, "ablation", &Figure::Ablation(summary, x_name))?;
     }
     Ok(())
+}
+
+/// Writes `paper_studies.svg` and `paper_studies.png` into `dir`: the four studies beside the
+/// paper's numbers ([`PaperStudies`]).
+pub fn write_paper_figure(dir: &Path, studies: &PaperStudies) -> Result<(), EvalError> {
+    write_both(dir, "paper_studies", &Figure::PaperStudies(studies))
 }
