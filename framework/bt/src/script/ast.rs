@@ -119,53 +119,63 @@ impl AssignOp {
     }
 }
 
-/// One expression node. `offset` fields are byte offsets of the operator (or name) in the
-/// source.
+/// The index of an expression node in its script's node vector.
+pub(super) type ExprId = u32;
+
+/// One expression node. A script keeps all of its nodes in one vector (children before
+/// their parent, each statement's root followed by nothing it needs), linked by index: one
+/// allocation per script instead of one per operator. `offset` fields are byte offsets of
+/// the operator (or name) in the source; a name is the source's text at its offset.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) enum Expr {
     /// A literal: `Int`, `Double`, `Bool` or `Str`.
     Literal(ScriptValue),
-    /// A variable or enum name.
-    Name { name: Box<str>, offset: usize },
+    /// A variable or enum name: `len` bytes of the source at `offset`.
+    Name { offset: usize, len: usize },
     /// A prefix operator applied to `operand`.
     Unary {
         op: UnaryOp,
-        operand: Box<Expr>,
+        operand: ExprId,
         offset: usize,
     },
     /// `lhs op rhs`.
     Binary {
         op: BinaryOp,
-        lhs: Box<Expr>,
-        rhs: Box<Expr>,
+        lhs: ExprId,
+        rhs: ExprId,
         offset: usize,
     },
-    /// `first op₁ e₁ op₂ e₂ …`, true when every adjacent pair compares true.
-    Compare {
-        first: Box<Expr>,
-        rest: Box<[ChainLink]>,
+    /// `first op₁ e₁ op₂ e₂ …`, true when every adjacent pair compares true; `link` is the
+    /// first [`Expr::Link`].
+    Compare { first: ExprId, link: ExprId },
+    /// One `op operand` step of a comparison chain, and the next step if any.
+    Link {
+        op: CompareOp,
+        offset: usize,
+        operand: ExprId,
+        next: Option<ExprId>,
     },
     /// `condition ? then : otherwise`.
     Ternary {
-        condition: Box<Expr>,
-        then: Box<Expr>,
-        otherwise: Box<Expr>,
+        condition: ExprId,
+        then: ExprId,
+        otherwise: ExprId,
         offset: usize,
     },
-    /// `name op value`.
+    /// `name op value`; the name is `name_len` bytes of the source at `name_offset`.
     Assign {
         op: AssignOp,
-        name: Box<str>,
         name_offset: usize,
-        value: Box<Expr>,
+        name_len: usize,
+        value: ExprId,
         offset: usize,
     },
+    /// A statement: its root expression and the byte offset where it starts. A script's
+    /// statements are the last nodes of its vector, in order.
+    Statement { start: usize, root: ExprId },
 }
 
-/// One `op operand` step of a comparison chain.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct ChainLink {
-    pub op: CompareOp,
-    pub offset: usize,
-    pub operand: Expr,
-}
+/// A parsed script, as the evaluator and the analyses read it: its nodes by id
+/// ([`super::Script::node`]) and its names ([`super::Script::name`]). One pointer, so passing
+/// it down the recursive evaluator costs a register.
+pub(super) type Program<'p> = &'p super::Script;

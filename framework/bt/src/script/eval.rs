@@ -7,7 +7,7 @@
 //! here allocates unless a string is produced or an error is reported.
 
 use super::assignment::AssignMode;
-use super::ast::{AssignOp, BinaryOp, ChainLink, CompareOp, Expr, UnaryOp};
+use super::ast::{AssignOp, BinaryOp, CompareOp, Expr, ExprId, Program, UnaryOp};
 use super::env::missing_entry_message;
 use super::value::string_to_f64;
 use super::{ScriptEnv, ScriptError, ScriptValue};
@@ -24,17 +24,21 @@ fn truth(b: bool) -> ScriptValue {
     ScriptValue::Double(if b { 1.0 } else { 0.0 })
 }
 
-/// Evaluates one expression.
-pub(super) fn evaluate(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptValue, ScriptError> {
-    match expr {
-        Expr::Literal(_) | Expr::Name { .. } => operand(expr, env),
+/// Evaluates expression `id` of `program`.
+pub(super) fn evaluate(
+    program: Program<'_>,
+    id: ExprId,
+    env: &mut dyn ScriptEnv,
+) -> Result<ScriptValue, ScriptError> {
+    match *program.node(id) {
+        Expr::Literal(_) | Expr::Name { .. } => operand(program, id, env),
         Expr::Unary {
             op,
             operand,
             offset,
         } => {
-            let value = self::operand(operand, env)?;
-            unary(*op, &value, *offset)
+            let value = self::operand(program, operand, env)?;
+            unary(op, &value, offset)
         }
         Expr::Binary {
             op,
@@ -43,42 +47,49 @@ pub(super) fn evaluate(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptVal
             offset,
         } => {
             // Both sides are always evaluated, `&&` and `||` included (BehaviorTree.CPP).
-            let l = operand(lhs, env)?;
-            let r = operand(rhs, env)?;
-            binary(*op, l, r, *offset)
+            let l = operand(program, lhs, env)?;
+            let r = operand(program, rhs, env)?;
+            binary(op, l, r, offset)
         }
-        Expr::Compare { first, rest } => compare_chain(first, rest, env),
+        Expr::Compare { first, link } => compare_chain(program, first, link, env),
         Expr::Ternary {
             condition,
             then,
             otherwise,
             offset,
         } => {
-            let value = evaluate(condition, env)?;
-            if ternary_condition(&value, *offset)? {
-                evaluate(then, env)
+            let value = evaluate(program, condition, env)?;
+            if ternary_condition(&value, offset)? {
+                evaluate(program, then, env)
             } else {
-                evaluate(otherwise, env)
+                evaluate(program, otherwise, env)
             }
         }
         Expr::Assign {
             op,
-            name,
             name_offset,
+            name_len,
             value,
             offset,
-        } => assign(*op, name, *name_offset, value, *offset, env),
+        } => assign(program, op, name_offset, name_len, value, offset, env),
+        // Neither is an expression of its own: a link is read by its comparison, a
+        // statement by the script.
+        Expr::Link { .. } | Expr::Statement { .. } => Ok(ScriptValue::Empty),
     }
 }
 
 /// Evaluates an operand: leaves (literals and names, most operands) directly, anything else
 /// through `evaluate`. Saves a recursive call per leaf on the per-tick path.
 #[inline(always)]
-fn operand(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<ScriptValue, ScriptError> {
-    match expr {
+fn operand(
+    program: Program<'_>,
+    id: ExprId,
+    env: &mut dyn ScriptEnv,
+) -> Result<ScriptValue, ScriptError> {
+    match program.node(id) {
         Expr::Literal(value) => Ok(value.clone()),
-        Expr::Name { name, offset } => read_name(name, *offset, env),
-        _ => evaluate(expr, env),
+        &Expr::Name { offset, len } => read_name(program.name(offset, len), offset, env),
+        _ => evaluate(program, id, env),
     }
 }
 
@@ -263,18 +274,30 @@ fn binary_other(
 }
 
 fn compare_chain(
-    first: &Expr,
-    rest: &[ChainLink],
+    program: Program<'_>,
+    first: ExprId,
+    link: ExprId,
     env: &mut dyn ScriptEnv,
 ) -> Result<ScriptValue, ScriptError> {
-    let mut lhs = operand(first, env)?;
-    for link in rest {
-        let rhs = operand(&link.operand, env)?;
+    let mut lhs = operand(program, first, env)?;
+    let mut link = Some(link);
+    while let Some(id) = link {
+        let &Expr::Link {
+            op,
+            offset,
+            operand: right,
+            next,
+        } = program.node(id)
+        else {
+            break;
+        };
+        let rhs = operand(program, right, env)?;
         // Like BehaviorTree.CPP, the chain stops at the first false link.
-        if !compare_pair(link.op, &lhs, &rhs, link.offset, env)? {
+        if !compare_pair(op, &lhs, &rhs, offset, env)? {
             return Ok(truth(false));
         }
         lhs = rhs;
+        link = next;
     }
     Ok(truth(true))
 }
@@ -390,20 +413,22 @@ fn compound(
 /// stays small.
 #[inline(never)]
 fn assign(
+    program: Program<'_>,
     op: AssignOp,
-    name: &str,
     name_offset: usize,
-    value: &Expr,
+    name_len: usize,
+    value: ExprId,
     offset: usize,
     env: &mut dyn ScriptEnv,
 ) -> Result<ScriptValue, ScriptError> {
+    let name = program.name(name_offset, name_len);
     let symbol = op.symbol();
     let missing = || ScriptError::new(name_offset, missing_entry_message(name));
     // BehaviorTree.CPP checks that the entry exists before it evaluates the right side.
     if op != AssignOp::Create && env.get(name).is_none() {
         return Err(missing());
     }
-    let value = evaluate(value, env)?;
+    let value = evaluate(program, value, env)?;
     if value == ScriptValue::Empty {
         return Err(not_initialized("right", symbol, offset));
     }

@@ -21,7 +21,7 @@
 //! left side of an assignment must be a name at parse time (BehaviorTree.CPP fails when it
 //! runs).
 
-use super::ast::{AssignOp, BinaryOp, ChainLink, CompareOp, Expr, UnaryOp};
+use super::ast::{AssignOp, BinaryOp, CompareOp, Expr, ExprId, UnaryOp};
 use std::cell::Cell;
 use std::sync::Arc;
 
@@ -45,36 +45,59 @@ pub(super) const MAX_DEPTH: u32 = 1024;
 /// Most tokens a kept token buffer may hold: a huge script's buffer is not kept.
 const KEPT_TOKENS: usize = 4096;
 
+/// Most nodes a kept node buffer may hold.
+const KEPT_NODES: usize = 4096;
+
 thread_local! {
     /// The token buffer of the last script parsed on this thread, reused by the next: a tree
     /// loader parses one script per scripted node.
     static TOKENS: Cell<Vec<Token>> = const { Cell::new(Vec::new()) };
+    /// The node buffer, likewise: the parsed nodes are copied out into one exact allocation.
+    static NODES: Cell<Vec<Expr>> = const { Cell::new(Vec::new()) };
 }
 
-/// The statements of a script, each with the byte offset where it starts.
-pub(super) type Statements = Arc<[(usize, Expr)]>;
+/// A parsed script's nodes (see [`Expr`]) and the index of its first statement: the nodes
+/// from there on are its [`Expr::Statement`]s, in order.
+pub(super) struct Parsed {
+    pub nodes: Arc<[Expr]>,
+    pub first_statement: u32,
+}
 
-/// Parses a whole script into its statements, each with the byte offset where it starts.
-pub(super) fn parse_statements(src: &str) -> Result<Statements, ScriptError> {
+/// Parses a whole script into its nodes and statements.
+pub(super) fn parse_statements(src: &str) -> Result<Parsed, ScriptError> {
     let mut tokens = TOKENS.take();
     tokenize_into(src, &mut tokens);
     let mut parser = Parser {
         src,
         tokens,
+        nodes: NODES.take(),
         pos: 0,
         recursion: 0,
     };
-    let result = parser.statements();
-    let mut tokens = parser.tokens;
+    let result = parser.statements().map(|first_statement| Parsed {
+        // `Drain` knows its length: one allocation of the exact size.
+        nodes: parser.nodes.drain(..).collect(),
+        first_statement,
+    });
+    let Parser {
+        mut tokens,
+        mut nodes,
+        ..
+    } = parser;
     if tokens.capacity() <= KEPT_TOKENS {
         tokens.clear();
         TOKENS.set(tokens);
+    }
+    if nodes.capacity() <= KEPT_NODES {
+        nodes.clear();
+        NODES.set(nodes);
     }
     result
 }
 
 impl Parser<'_> {
-    fn statements(&mut self) -> Result<Statements, ScriptError> {
+    /// Parses the statements; returns the index of the first [`Expr::Statement`].
+    fn statements(&mut self) -> Result<u32, ScriptError> {
         let parser = self;
         if parser.peek().tok == Tok::End {
             return Err(ScriptError::new(
@@ -83,12 +106,14 @@ impl Parser<'_> {
             ));
         }
         let start = parser.peek().start;
-        let (statement, _) = parser.expression(0)?;
+        let (root, _) = parser.expression(0)?;
+        let statements = [(start, root)];
         if parser.peek().tok == Tok::End {
-            // One statement, the usual script: no vector to build and copy.
-            return Ok(Arc::new([(start, statement)]));
+            // One statement, the usual script: no list of roots to keep.
+            return Ok(parser.push_statements(&statements));
         }
-        let mut statements = vec![(start, statement)];
+        // Statements' roots, appended once every expression is in the vector.
+        let mut more = Vec::new();
         loop {
             match parser.peek().tok {
                 Tok::End => break,
@@ -103,22 +128,42 @@ impl Parser<'_> {
                 _ => return Err(parser.missing_separator()),
             }
             let start = parser.peek().start;
-            let (statement, _) = parser.expression(0)?;
-            statements.push((start, statement));
+            let (root, _) = parser.expression(0)?;
+            more.push((start, root));
         }
-        Ok(statements.into())
+        let first = parser.push_statements(&statements);
+        parser.push_statements(&more);
+        Ok(first)
+    }
+
+    /// Appends one [`Expr::Statement`] per root; returns the index of the first.
+    fn push_statements(&mut self, roots: &[(usize, ExprId)]) -> u32 {
+        let first = self.nodes.len() as u32;
+        for &(start, root) in roots {
+            self.nodes.push(Expr::Statement { start, root });
+        }
+        first
+    }
+
+    /// Appends `expr`; returns its id.
+    fn push(&mut self, expr: Expr) -> ExprId {
+        let id = self.nodes.len() as ExprId;
+        self.nodes.push(expr);
+        id
     }
 }
 
 struct Parser<'s> {
     src: &'s str,
     tokens: Vec<Token>,
+    /// The nodes parsed so far (children before parents).
+    nodes: Vec<Expr>,
     pos: usize,
     recursion: u32,
 }
 
 /// An expression and the depth of its tree.
-type Parsed = (Expr, u32);
+type ParsedExpr = (ExprId, u32);
 
 impl Parser<'_> {
     fn peek(&self) -> &Token {
@@ -201,7 +246,7 @@ impl Parser<'_> {
     }
 
     /// Parses an expression whose operators all bind at least as tightly as `min_bp`.
-    fn expression(&mut self, min_bp: u8) -> Result<Parsed, ScriptError> {
+    fn expression(&mut self, min_bp: u8) -> Result<ParsedExpr, ScriptError> {
         self.recursion += 1;
         let offset = self.peek().start;
         self.check_nesting(offset)?;
@@ -210,7 +255,7 @@ impl Parser<'_> {
         result
     }
 
-    fn expression_inner(&mut self, min_bp: u8) -> Result<Parsed, ScriptError> {
+    fn expression_inner(&mut self, min_bp: u8) -> Result<ParsedExpr, ScriptError> {
         let (mut left, mut depth) = self.prefix()?;
         loop {
             let token = self.peek().clone();
@@ -237,18 +282,18 @@ impl Parser<'_> {
             let (rhs, rhs_depth) = self.operand(bp + 1, &token)?;
             depth = depth.max(rhs_depth) + 1;
             self.check_depth(depth, token.start)?;
-            left = Expr::Binary {
+            left = self.push(Expr::Binary {
                 op,
-                lhs: Box::new(left),
-                rhs: Box::new(rhs),
+                lhs: left,
+                rhs,
                 offset: token.start,
-            };
+            });
         }
         Ok((left, depth))
     }
 
     /// Parses the operand that must follow operator `after`.
-    fn operand(&mut self, min_bp: u8, after: &Token) -> Result<Parsed, ScriptError> {
+    fn operand(&mut self, min_bp: u8, after: &Token) -> Result<ParsedExpr, ScriptError> {
         if self.starts_expression() {
             self.expression(min_bp)
         } else {
@@ -273,7 +318,7 @@ impl Parser<'_> {
     }
 
     /// Atoms, parentheses and prefix operators.
-    fn prefix(&mut self) -> Result<Parsed, ScriptError> {
+    fn prefix(&mut self) -> Result<ParsedExpr, ScriptError> {
         let token = self.peek().clone();
         let unary = match token.tok {
             Tok::Minus => Some(UnaryOp::Negate),
@@ -285,11 +330,11 @@ impl Parser<'_> {
             self.advance();
             let (operand, depth) = self.operand(PREFIX_BP, &token)?;
             self.check_depth(depth + 1, token.start)?;
-            let expr = Expr::Unary {
+            let expr = self.push(Expr::Unary {
                 op,
-                operand: Box::new(operand),
+                operand,
                 offset: token.start,
-            };
+            });
             return Ok((expr, depth + 1));
         }
         let literal = match token.tok {
@@ -301,11 +346,10 @@ impl Parser<'_> {
             Tok::Str => ScriptValue::Str(self.src[token.start + 1..token.end - 1].to_owned()),
             Tok::Name => {
                 self.advance();
-                let name = self.src[token.start..token.end].into();
-                let expr = Expr::Name {
-                    name,
+                let expr = self.push(Expr::Name {
                     offset: token.start,
-                };
+                    len: token.end - token.start,
+                });
                 return Ok((expr, 1));
             }
             Tok::LParen => {
@@ -322,17 +366,17 @@ impl Parser<'_> {
             _ => return Err(self.unexpected("an expression")),
         };
         self.advance();
-        Ok((Expr::Literal(literal), 1))
+        Ok((self.push(Expr::Literal(literal)), 1))
     }
 
     /// `name op value`; the value is a full expression.
     fn assignment(
         &mut self,
-        target: Expr,
+        target: ExprId,
         op: AssignOp,
         token: &Token,
-    ) -> Result<Parsed, ScriptError> {
-        let Expr::Name { name, offset } = target else {
+    ) -> Result<ParsedExpr, ScriptError> {
+        let Some(&Expr::Name { offset, len }) = self.nodes.get(target as usize) else {
             return Err(ScriptError::new(
                 token.start,
                 format!("the left side of `{}` must be a variable name", op.symbol()),
@@ -341,23 +385,23 @@ impl Parser<'_> {
         self.advance();
         let (value, depth) = self.operand(0, token)?;
         self.check_depth(depth + 1, token.start)?;
-        let expr = Expr::Assign {
+        let expr = self.push(Expr::Assign {
             op,
-            name,
             name_offset: offset,
-            value: Box::new(value),
+            name_len: len,
+            value,
             offset: token.start,
-        };
+        });
         Ok((expr, depth + 1))
     }
 
     /// `condition ? then : otherwise`.
     fn ternary(
         &mut self,
-        condition: Expr,
+        condition: ExprId,
         condition_depth: u32,
         question: &Token,
-    ) -> Result<Parsed, ScriptError> {
+    ) -> Result<ParsedExpr, ScriptError> {
         self.advance();
         let (then, then_depth) = self.operand(0, question)?;
         if self.peek().tok != Tok::Colon {
@@ -370,36 +414,49 @@ impl Parser<'_> {
         let (otherwise, otherwise_depth) = self.operand(TERNARY_BP, &colon)?;
         let depth = condition_depth.max(then_depth).max(otherwise_depth) + 1;
         self.check_depth(depth, question.start)?;
-        let expr = Expr::Ternary {
-            condition: Box::new(condition),
-            then: Box::new(then),
-            otherwise: Box::new(otherwise),
+        let expr = self.push(Expr::Ternary {
+            condition,
+            then,
+            otherwise,
             offset: question.start,
-        };
+        });
         Ok((expr, depth))
     }
 
     /// `first op e op e …`: operands bind tighter than comparisons.
-    fn comparison_chain(&mut self, first: Expr, first_depth: u32) -> Result<Parsed, ScriptError> {
+    fn comparison_chain(
+        &mut self,
+        first: ExprId,
+        first_depth: u32,
+    ) -> Result<ParsedExpr, ScriptError> {
         let mut depth = first_depth;
-        let mut rest = Vec::new();
+        // The first link and the last one, whose `next` the following link sets.
+        let mut links: Option<(ExprId, ExprId, usize)> = None;
         while let Some(op) = compare_op(&self.peek().tok) {
             let token = self.advance();
             let (operand, operand_depth) = self.operand(COMPARISON_BP + 1, &token)?;
             depth = depth.max(operand_depth);
-            rest.push(ChainLink {
+            let link = self.push(Expr::Link {
                 op,
                 offset: token.start,
                 operand,
+                next: None,
             });
+            links = match links {
+                None => Some((link, link, token.start)),
+                Some((head, last, offset)) => {
+                    if let Some(Expr::Link { next, .. }) = self.nodes.get_mut(last as usize) {
+                        *next = Some(link);
+                    }
+                    Some((head, link, offset))
+                }
+            };
         }
         let depth = depth + 1;
-        let offset = rest.first().map_or(0, |link| link.offset);
+        // Only called on a comparison operator, so there is at least one link.
+        let (link, _, offset) = links.unwrap_or((first, first, 0));
         self.check_depth(depth, offset)?;
-        let expr = Expr::Compare {
-            first: Box::new(first),
-            rest: rest.into_boxed_slice(),
-        };
+        let expr = self.push(Expr::Compare { first, link });
         Ok((expr, depth))
     }
 }

@@ -4,7 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
-use super::ast::Expr;
+use super::ast::{Expr, ExprId, Program};
 use super::eval::{evaluate, not_a_condition};
 use super::parser::parse_statements;
 use super::variable_use::{VariableUse, collect};
@@ -32,8 +32,10 @@ use super::{ScriptEnv, ScriptError, ScriptValue};
 #[derive(Debug, Clone)]
 pub struct Script {
     source: Arc<str>,
-    /// Each statement with the byte offset where it starts.
-    statements: Arc<[(usize, Expr)]>,
+    /// Every expression node, the statements last (see [`Expr`]).
+    nodes: Arc<[Expr]>,
+    /// The index of the first [`Expr::Statement`] in `nodes`.
+    first_statement: u32,
 }
 
 impl Script {
@@ -41,10 +43,42 @@ impl Script {
     /// [`ScriptError`] whose `offset` is the byte offset of the offending token and whose
     /// message says what was expected there.
     pub fn parse(src: &str) -> Result<Script, ScriptError> {
-        let statements = parse_statements(src)?;
+        let parsed = parse_statements(src)?;
         Ok(Script {
             source: src.into(),
-            statements,
+            nodes: parsed.nodes,
+            first_statement: parsed.first_statement,
+        })
+    }
+
+    fn program(&self) -> Program<'_> {
+        self
+    }
+
+    /// Node `id`. Ids come from the parser that built the vector, so they are in range; an
+    /// out-of-range id would be a parser bug and panics.
+    #[inline(always)]
+    pub(super) fn node(&self, id: ExprId) -> &Expr {
+        &self.nodes[id as usize]
+    }
+
+    /// The name `len` bytes long at `offset` (where the parser found it, so in range and on
+    /// character boundaries).
+    #[inline]
+    pub(super) fn name(&self, offset: usize, len: usize) -> &str {
+        self.source.get(offset..offset + len).unwrap_or("")
+    }
+
+    /// Each statement's start (byte offset) and root, in order: the [`Expr::Statement`]s
+    /// from `first_statement` on.
+    fn statements(&self) -> impl Iterator<Item = (usize, ExprId)> + '_ {
+        let mut at = self.first_statement as usize;
+        std::iter::from_fn(move || match self.nodes.get(at) {
+            Some(&Expr::Statement { start, root }) => {
+                at += 1;
+                Some((start, root))
+            }
+            _ => None,
         })
     }
 
@@ -55,8 +89,10 @@ impl Script {
     /// statements before the failing one keep their effects, as in BehaviorTree.CPP.
     pub fn eval(&self, env: &mut dyn ScriptEnv) -> Result<ScriptValue, ScriptError> {
         let mut last = ScriptValue::Empty;
-        for (_, statement) in self.statements.iter() {
-            last = evaluate(statement, env)?;
+        let mut at = self.first_statement as usize;
+        while let Some(&Expr::Statement { root, .. }) = self.nodes.get(at) {
+            last = evaluate(self, root, env)?;
+            at += 1;
         }
         Ok(last)
     }
@@ -69,7 +105,7 @@ impl Script {
     pub fn eval_condition(&self, env: &mut dyn ScriptEnv) -> Result<bool, ScriptError> {
         let value = self.eval(env)?;
         value.is_truthy().ok_or_else(|| {
-            let start = self.statements.last().map_or(0, |(start, _)| *start);
+            let start = self.statements().last().map_or(0, |(start, _)| start);
             not_a_condition(&value, "the condition", start)
         })
     }
@@ -102,8 +138,9 @@ impl Script {
     /// [`Script::variables`] appended to `out`: a loader checking every script of a tree
     /// reuses one vector.
     pub(crate) fn variables_into<'s>(&'s self, out: &mut Vec<VariableUse<'s>>) {
-        for (_, statement) in self.statements.iter() {
-            collect(statement, out);
+        let program = self.program();
+        for (_, root) in self.statements() {
+            collect(program, root, out);
         }
     }
 

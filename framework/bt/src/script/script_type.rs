@@ -1,7 +1,7 @@
 //! The types a script value can have, and what can be known of them before running.
 
 use super::ScriptValue;
-use super::ast::{BinaryOp, Expr};
+use super::ast::{BinaryOp, Expr, ExprId, Program};
 
 /// The type of a non-empty [`ScriptValue`], as a tree loader compares it with port types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -29,14 +29,14 @@ impl ScriptValue {
 /// The type `expr` evaluates to whenever it evaluates without error, if that is known
 /// without reading any entry: literals, every computed number (a double, as in
 /// BehaviorTree.CPP), and the text `..` or `+` makes of a string.
-pub(super) fn infer(expr: &Expr) -> Option<ScriptType> {
+pub(super) fn infer(program: Program<'_>, id: ExprId) -> Option<ScriptType> {
     use ScriptType::*;
-    match expr {
-        Expr::Literal(value) => value.script_type(),
-        Expr::Name { .. } => None,
+    match *program.node(id) {
+        Expr::Literal(ref value) => value.script_type(),
+        Expr::Name { .. } | Expr::Link { .. } | Expr::Statement { .. } => None,
         Expr::Unary { .. } | Expr::Compare { .. } => Some(Double),
         Expr::Binary { op, lhs, rhs, .. } => {
-            let (l, r) = (infer(lhs), infer(rhs));
+            let (l, r) = (infer(program, lhs), infer(program, rhs));
             let text = l == Some(Str) || r == Some(Str);
             match op {
                 // Text with anything, or nothing at all (two numbers).
@@ -50,8 +50,12 @@ pub(super) fn infer(expr: &Expr) -> Option<ScriptType> {
         Expr::Ternary {
             then, otherwise, ..
         } => {
-            let t = infer(then);
-            if t == infer(otherwise) { t } else { None }
+            let t = infer(program, then);
+            if t == infer(program, otherwise) {
+                t
+            } else {
+                None
+            }
         }
         // An assignment yields the stored value, converted to the type the entry already has,
         // which only the environment knows.

@@ -1,7 +1,7 @@
 //! Which blackboard entries a script reads and writes, found without running it, so a tree
 //! loader can check them against ports and other scripts before anything ticks.
 
-use super::ast::{AssignOp, Expr};
+use super::ast::{AssignOp, Expr, ExprId, Program};
 use super::script_type::{ScriptType, infer};
 
 /// How a script uses a name.
@@ -32,25 +32,29 @@ pub struct VariableUse<'a> {
     pub value_type: Option<ScriptType>,
 }
 
-/// Appends the uses in `expr` to `out` in evaluation order.
-pub(super) fn collect<'a>(expr: &'a Expr, out: &mut Vec<VariableUse<'a>>) {
-    match expr {
-        Expr::Literal(_) => {}
-        Expr::Name { name, offset } => out.push(VariableUse {
-            name,
-            offset: *offset,
+/// Appends the uses in expression `id` of `program` to `out` in evaluation order.
+pub(super) fn collect<'a>(program: Program<'a>, id: ExprId, out: &mut Vec<VariableUse<'a>>) {
+    match *program.node(id) {
+        Expr::Literal(_) | Expr::Statement { .. } => {}
+        Expr::Name { offset, len } => out.push(VariableUse {
+            name: program.name(offset, len),
+            offset,
             access: Access::Read,
             value_type: None,
         }),
-        Expr::Unary { operand, .. } => collect(operand, out),
+        Expr::Unary { operand, .. } => collect(program, operand, out),
         Expr::Binary { lhs, rhs, .. } => {
-            collect(lhs, out);
-            collect(rhs, out);
+            collect(program, lhs, out);
+            collect(program, rhs, out);
         }
-        Expr::Compare { first, rest } => {
-            collect(first, out);
-            for link in rest.iter() {
-                collect(&link.operand, out);
+        Expr::Compare { first, link } => {
+            collect(program, first, out);
+            collect(program, link, out);
+        }
+        Expr::Link { operand, next, .. } => {
+            collect(program, operand, out);
+            if let Some(next) = next {
+                collect(program, next, out);
             }
         }
         Expr::Ternary {
@@ -59,19 +63,19 @@ pub(super) fn collect<'a>(expr: &'a Expr, out: &mut Vec<VariableUse<'a>>) {
             otherwise,
             ..
         } => {
-            collect(condition, out);
-            collect(then, out);
-            collect(otherwise, out);
+            collect(program, condition, out);
+            collect(program, then, out);
+            collect(program, otherwise, out);
         }
         Expr::Assign {
             op,
-            name,
             name_offset,
+            name_len,
             value,
             ..
         } => {
-            collect(value, out);
-            let (name, offset) = (name.as_ref(), *name_offset);
+            collect(program, value, out);
+            let (name, offset) = (program.name(name_offset, name_len), name_offset);
             let compound = op.arithmetic().is_some();
             if compound {
                 out.push(VariableUse {
@@ -81,7 +85,7 @@ pub(super) fn collect<'a>(expr: &'a Expr, out: &mut Vec<VariableUse<'a>>) {
                     value_type: None,
                 });
             }
-            let access = if *op == AssignOp::Create {
+            let access = if op == AssignOp::Create {
                 Access::Create
             } else {
                 Access::Write
@@ -90,7 +94,11 @@ pub(super) fn collect<'a>(expr: &'a Expr, out: &mut Vec<VariableUse<'a>>) {
                 name,
                 offset,
                 access,
-                value_type: if compound { None } else { infer(value) },
+                value_type: if compound {
+                    None
+                } else {
+                    infer(program, value)
+                },
             });
         }
     }
