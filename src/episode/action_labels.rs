@@ -281,15 +281,15 @@ fn primitive_nodes(tree: &Tree) -> Vec<Option<PrimitiveNode>> {
                 .is_some_and(|m| m.kind == NodeKind::Action);
             let builtin = builtins.model(&ast.type_name).is_some();
             (action && !builtin && ast.children.is_empty()).then(|| PrimitiveNode {
-                type_name: ast.type_name.clone(),
+                type_name: ast.type_name.to_string(),
                 scope: info.scope,
                 attributes: ast
                     .attributes
                     .iter()
                     .map(|a| match &a.value {
-                        PortSource::Literal(text) => (a.key.clone(), text.clone(), None),
+                        PortSource::Literal(text) => (a.key.to_string(), text.clone(), None),
                         PortSource::Entry(key) => {
-                            (a.key.clone(), format!("{{{key}}}"), Some(key.clone()))
+                            (a.key.to_string(), format!("{{{key}}}"), Some(key.clone()))
                         }
                     })
                     .collect(),

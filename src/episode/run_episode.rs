@@ -215,7 +215,7 @@ fn start_faults(
         guard.set_node_types(
             tree.node_infos()
                 .iter()
-                .map(|n| n.type_name.clone())
+                .map(|n| n.type_name.to_string())
                 .collect(),
         );
     }

@@ -187,7 +187,7 @@ impl Walk<'_> {
             PortSource::Literal(n) if !n.is_empty() => Some(n.clone()),
             _ => None,
         });
-        let label = name.clone().unwrap_or_else(|| ast.type_name.clone());
+        let label = name.clone().unwrap_or_else(|| ast.type_name.to_string());
         let path = format!("{parent_path}/{label}[{index}]");
         let id = self.outline.nodes.len() as u32;
         let subtree = subtree_target(ast).map(str::to_string);
@@ -195,11 +195,11 @@ impl Walk<'_> {
             .attributes
             .iter()
             .filter(|a| a.key != "name" && !(subtree.is_some() && a.key == "tree"))
-            .map(|a| (a.key.clone(), attribute_text(&a.value)))
+            .map(|a| (a.key.to_string(), attribute_text(&a.value)))
             .collect();
         self.outline.nodes.push(OutlineNode {
             id,
-            type_name: ast.type_name.clone(),
+            type_name: ast.type_name.to_string(),
             kind: self.definitions.model(&ast.type_name).map(|m| m.kind),
             name: name.clone(),
             label,

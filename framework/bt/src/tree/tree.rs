@@ -13,8 +13,8 @@ use crate::{Resources, Status, TickContext};
 pub struct NodeInfo {
     /// `Main/Sequence[0]/RetryUntilSuccessful[1]/Sequence/Script[0]`.
     pub path: String,
-    /// The node type.
-    pub type_name: String,
+    /// The node type (shared with the file's definition of the node).
+    pub type_name: crate::yaml::Name,
     /// For a `SubTree` node, the name of the tree it runs.
     pub subtree: Option<String>,
     /// The blackboard scope it lives in.

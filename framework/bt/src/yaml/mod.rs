@@ -11,6 +11,7 @@
 //! See the crate README.
 
 mod diagnostic;
+mod name;
 mod node_check;
 mod script_check;
 mod subset_reader;
@@ -22,6 +23,8 @@ mod yaml_node;
 
 pub(crate) use diagnostic::did_you_mean;
 pub use diagnostic::{Diagnostic, LoadErrors};
+pub use name::Name;
+pub(crate) use name::NameTable;
 pub use tree_file::{
     Attribute, ChildrenKey, FILE_KEYS, NodeAst, TreeFile, read_node, read_tree_file,
 };

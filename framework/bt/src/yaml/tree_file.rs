@@ -2,7 +2,7 @@
 //! one-key mappings (`Sequence: {children: [...]}`) or bare strings (`AlwaysSuccess`).
 
 use super::yaml_arena::{Node, Value, YamlTree};
-use super::{Diagnostic, Position, YamlNode, did_you_mean};
+use super::{Diagnostic, Name, NameTable, Position, YamlNode, did_you_mean};
 use crate::PortSource;
 
 /// The top-level keys of a tree file.
@@ -24,8 +24,8 @@ pub struct TreeFile {
 /// A node as written in the file.
 #[derive(Clone, Debug)]
 pub struct NodeAst {
-    /// The node type (`Sequence`).
-    pub type_name: String,
+    /// The node type (`Sequence`), shared with the other nodes of its file that name it.
+    pub type_name: Name,
     /// Where the type is written.
     pub position: Position,
     /// Ports and attributes (`name`, `_skipIf`, ports, SubTree remaps), in file order.
@@ -50,8 +50,8 @@ pub enum ChildrenKey {
 /// One `key: value` of a node.
 #[derive(Clone, Debug)]
 pub struct Attribute {
-    /// The key.
-    pub key: String,
+    /// The key, shared with the other nodes of its file that write it.
+    pub key: Name,
     /// Where the key is.
     pub key_position: Position,
     /// A literal or `{entry}`.
@@ -90,6 +90,7 @@ pub(super) fn read_file_tree(
     errors: &mut Vec<Diagnostic>,
 ) -> TreeFile {
     let mut out = TreeFile::default();
+    let names = &mut NameTable::default();
     if !matches!(root.value(), Value::Map { .. }) {
         errors.push(Diagnostic::new(
             file,
@@ -128,7 +129,7 @@ pub(super) fn read_file_tree(
                     for (tree_key, tree_node) in value.entries() {
                         match tree_key.as_str() {
                             Some(tree_name) => {
-                                let ast = read_node_in(tree_node, file, errors);
+                                let ast = read_node_in(tree_node, file, errors, names);
                                 out.trees.push((tree_name.to_string(), tree_key.position(), ast));
                             }
                             None => errors.push(Diagnostic::new(
@@ -200,7 +201,7 @@ fn string_list(
 
 fn invalid(position: Position) -> NodeAst {
     NodeAst {
-        type_name: String::new(),
+        type_name: Name::default(),
         position,
         attributes: Vec::new(),
         children: Vec::new(),
@@ -211,13 +212,23 @@ fn invalid(position: Position) -> NodeAst {
 
 /// Reads one node: a bare type name, or a one-key mapping from the type to its attributes.
 pub fn read_node(node: &YamlNode, file: &str, errors: &mut Vec<Diagnostic>) -> NodeAst {
-    read_node_in(YamlTree::from_node(node).root(), file, errors)
+    read_node_in(
+        YamlTree::from_node(node).root(),
+        file,
+        errors,
+        &mut NameTable::default(),
+    )
 }
 
-fn read_node_in(node: Node<'_, '_>, file: &str, errors: &mut Vec<Diagnostic>) -> NodeAst {
+fn read_node_in(
+    node: Node<'_, '_>,
+    file: &str,
+    errors: &mut Vec<Diagnostic>,
+    names: &mut NameTable,
+) -> NodeAst {
     match node.value() {
         Value::Str(type_name) => NodeAst {
-            type_name: type_name.to_string(),
+            type_name: names.get(type_name),
             position: node.position(),
             attributes: Vec::new(),
             children: Vec::new(),
@@ -237,7 +248,7 @@ fn read_node_in(node: Node<'_, '_>, file: &str, errors: &mut Vec<Diagnostic>) ->
                 return invalid(key.position());
             };
             let mut ast = NodeAst {
-                type_name: type_name.to_string(),
+                type_name: names.get(type_name),
                 position: key.position(),
                 attributes: Vec::new(),
                 children: Vec::new(),
@@ -246,7 +257,7 @@ fn read_node_in(node: Node<'_, '_>, file: &str, errors: &mut Vec<Diagnostic>) ->
             };
             match body.value() {
                 Value::Null => {}
-                Value::Map { .. } => read_attributes(&mut ast, body, file, errors),
+                Value::Map { .. } => read_attributes(&mut ast, body, file, errors, names),
                 _ => {
                     errors.push(Diagnostic::new(
                         file,
@@ -300,6 +311,7 @@ fn read_attributes(
     attrs: Node<'_, '_>,
     file: &str,
     errors: &mut Vec<Diagnostic>,
+    names: &mut NameTable,
 ) {
     for (key, value) in attrs.entries() {
         let Some(name) = key.as_str() else {
@@ -318,7 +330,7 @@ fn read_attributes(
                     Value::Seq { .. } => {
                         ast.children = value
                             .items()
-                            .map(|i| read_node_in(i, file, errors))
+                            .map(|i| read_node_in(i, file, errors, names))
                             .collect();
                     }
                     Value::Null => {}
@@ -334,11 +346,11 @@ fn read_attributes(
             }
             "child" => {
                 ast.children_key = Some((ChildrenKey::Child, key.position()));
-                ast.children = vec![read_node_in(value, file, errors)];
+                ast.children = vec![read_node_in(value, file, errors, names)];
             }
             _ => match port_source(value) {
                 Some(source) => ast.attributes.push(Attribute {
-                    key: name.to_string(),
+                    key: names.get(name),
                     key_position: key.position(),
                     value: source,
                     value_position: value.position(),

@@ -309,10 +309,10 @@ impl TreeLoader {
         trees.sort_by_key(|(file, d)| (*file, d.root.position));
         let mut models = BTreeMap::new();
         fn collect(node: &NodeAst, registry: &Registry, out: &mut BTreeMap<String, NodeModel>) {
-            if !out.contains_key(&node.type_name)
+            if !out.contains_key(node.type_name.as_str())
                 && let Some(model) = registry.model(&node.type_name)
             {
-                out.insert(node.type_name.clone(), model.clone());
+                out.insert(node.type_name.to_string(), model.clone());
             }
             for child in &node.children {
                 collect(child, registry, out);
