@@ -93,7 +93,7 @@ impl TreeOutline {
             if node.path != info.path {
                 return Err(OutlineError::Mismatch {
                     expected: node.path.clone(),
-                    found: info.path.clone(),
+                    found: info.path.to_string(),
                 });
             }
             node.scope = info.scope;

@@ -11,8 +11,9 @@ use crate::{Resources, Status, TickContext};
 /// What the tree knows about each node besides its behaviour.
 #[derive(Clone, Debug)]
 pub struct NodeInfo {
-    /// `Main/Sequence[0]/RetryUntilSuccessful[1]/Sequence/Script[0]`.
-    pub path: String,
+    /// `Main/Sequence[0]/RetryUntilSuccessful[1]/Sequence/Script[0]` (a slice of the text
+    /// holding every path of the tree).
+    pub path: super::NodePath,
     /// The node type (shared with the file's definition of the node).
     pub type_name: crate::yaml::Name,
     /// For a `SubTree` node, the name of the tree it runs.
@@ -221,7 +222,7 @@ impl Tree {
         fn walk(node: &TreeNode, nodes: &[NodeInfo], out: &mut Vec<(String, Status)>) {
             let path = nodes
                 .get(node.id as usize)
-                .map_or_else(String::new, |n| n.path.clone());
+                .map_or_else(String::new, |n| n.path.to_string());
             out.push((path, node.status));
             for child in &node.children {
                 walk(child, nodes, out);
@@ -252,7 +253,7 @@ impl Tree {
         fn walk(node: &TreeNode, nodes: &[NodeInfo], out: &mut Vec<(String, NodeCounters)>) {
             let path = nodes
                 .get(node.id as usize)
-                .map_or_else(String::new, |n| n.path.clone());
+                .map_or_else(String::new, |n| n.path.to_string());
             out.push((path, node.counters));
             for child in &node.children {
                 walk(child, nodes, out);

@@ -1,12 +1,16 @@
 //! Instantiating a checked tree: behaviours, scopes, port slots, hooks, node paths.
 
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 use super::node_check::script_position;
 use super::tree_file::NodeAst;
 use super::{Diagnostic, Position};
 use crate::blackboard::{Blackboard, ScopeId};
-use crate::tree::{NodeCounters, NodeHooks, NodeInfo, POST_CONDITIONS, PRE_CONDITIONS, TreeNode};
+use crate::tree::{
+    NodeCounters, NodeHooks, NodeInfo, NodePath, POST_CONDITIONS, PRE_CONDITIONS, PathBuffer,
+    TreeNode,
+};
 use crate::{Behavior, NodeKind, PortBinder, PortSource, Registry, Script};
 
 /// One tree definition of the file set.
@@ -28,6 +32,9 @@ pub(crate) struct TreeBuilder<'a> {
     pub files: &'a [SourceFile],
     pub blackboard: Blackboard,
     pub nodes: Vec<NodeInfo>,
+    /// Every node's path, by node index, in one text ([`TreeBuilder::finish_paths`] puts
+    /// them into `nodes`).
+    pub paths: NodePaths,
     pub errors: Vec<Diagnostic>,
     /// Trees being instantiated, to refuse a subtree that contains itself.
     pub stack: Vec<String>,
@@ -57,32 +64,6 @@ fn literal_value(text: &str) -> crate::Value {
     crate::Value::Str(text.to_string())
 }
 
-/// A node's path, `{parent}/{label}[{index}]`, written without the formatting machinery: a
-/// tree builds one per node, and `format!` was a fifth of a plain tree's load.
-fn node_path(parent: &str, label: &str, index: usize) -> String {
-    let mut digits = [0u8; 20];
-    let mut at = digits.len();
-    let mut n = index;
-    loop {
-        at -= 1;
-        digits[at] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
-    }
-    let digits = &digits[at..];
-    let mut path = String::with_capacity(parent.len() + label.len() + digits.len() + 3);
-    path.push_str(parent);
-    path.push('/');
-    path.push_str(label);
-    path.push('[');
-    // ASCII digits are UTF-8.
-    path.extend(digits.iter().map(|&d| char::from(d)));
-    path.push(']');
-    path
-}
-
 /// Stands in for a node that could not be built (its error is reported).
 struct Failed;
 
@@ -97,9 +78,38 @@ impl Behavior for Failed {
     }
 }
 
+/// The paths of the nodes being built.
+#[derive(Default)]
+pub(crate) struct NodePaths {
+    buffer: PathBuffer,
+    /// Where each node's path is in the buffer, by node index.
+    ranges: Vec<Range<usize>>,
+    /// What a node's path is until the build ends (one shared empty text).
+    empty: NodePath,
+}
+
 impl<'a> TreeBuilder<'a> {
-    /// Instantiates tree `name` in `scope`.
-    pub fn build_tree(&mut self, name: &str, scope: ScopeId, path: &str) -> Option<TreeNode> {
+    /// Instantiates tree `name` in `scope`, its nodes' paths starting with `root`.
+    pub fn build_tree(&mut self, name: &str, scope: ScopeId, root: &str) -> Option<TreeNode> {
+        let path = self.paths.buffer.root(root);
+        self.build_tree_at(name, scope, path)
+    }
+
+    /// Sets every built node's path in the node table: one text for all of them.
+    pub fn finish_paths(&mut self) {
+        let NodePaths { buffer, ranges, .. } = std::mem::take(&mut self.paths);
+        let text = buffer.finish();
+        for (info, range) in self.nodes.iter_mut().zip(ranges) {
+            info.path = PathBuffer::path(&text, range);
+        }
+    }
+
+    fn build_tree_at(
+        &mut self,
+        name: &str,
+        scope: ScopeId,
+        path: Range<usize>,
+    ) -> Option<TreeNode> {
         let trees = self.trees;
         let def = trees.get(name)?;
         self.stack.push(name.to_string());
@@ -131,7 +141,7 @@ impl<'a> TreeBuilder<'a> {
         ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
-        parent: &str,
+        parent: Range<usize>,
         index: usize,
     ) -> TreeNode {
         let label: &str = ast
@@ -141,24 +151,21 @@ impl<'a> TreeBuilder<'a> {
                 _ => None,
             })
             .unwrap_or(&ast.type_name);
-        let path = node_path(parent, label, index);
+        let path = self.paths.buffer.child(parent, label, index);
         let id = self.nodes.len() as u32;
         let subtree = ast.attribute("tree").and_then(|a| match &a.value {
             PortSource::Literal(n) if ast.type_name == "SubTree" => Some(n.clone()),
             _ => None,
         });
-        // The path goes into the node table once the children, which extend it, are built.
+        // The path goes into the node table when the whole tree is built.
         self.nodes.push(NodeInfo {
-            path: String::new(),
+            path: self.paths.empty.clone(),
             type_name: ast.type_name.clone(),
             subtree,
             scope,
         });
-        let node = self.instantiate(ast, file, scope, &path, label, id);
-        if let Some(info) = self.nodes.get_mut(id as usize) {
-            info.path = path;
-        }
-        node
+        self.paths.ranges.push(path.clone());
+        self.instantiate(ast, file, scope, path, label, id)
     }
 
     /// Builds node `id` (already in the node table) and its children under `path`.
@@ -167,7 +174,7 @@ impl<'a> TreeBuilder<'a> {
         ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
-        path: &str,
+        path: Range<usize>,
         label: &str,
         id: u32,
     ) -> TreeNode {
@@ -211,7 +218,7 @@ impl<'a> TreeBuilder<'a> {
                 }
             };
             for (i, child) in ast.children.iter().enumerate() {
-                children.push(self.build_node(child, file, scope, path, i));
+                children.push(self.build_node(child, file, scope, path.clone(), i));
             }
             behavior
         };
@@ -246,7 +253,7 @@ impl<'a> TreeBuilder<'a> {
         ast: &'a NodeAst,
         file: usize,
         scope: ScopeId,
-        path: &str,
+        path: Range<usize>,
     ) -> Option<TreeNode> {
         let tree = ast.attribute("tree")?;
         let PortSource::Literal(name) = &tree.value else {
@@ -294,7 +301,7 @@ impl<'a> TreeBuilder<'a> {
             }
         }
         let name = name.clone();
-        self.build_tree(&name, child_scope, path)
+        self.build_tree_at(&name, child_scope, path)
     }
 
     fn build_hooks(&mut self, ast: &NodeAst, file: usize) -> Option<Box<NodeHooks>> {
@@ -328,20 +335,5 @@ impl<'a> TreeBuilder<'a> {
         } else {
             Some(Box::new(hooks))
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::node_path;
-
-    #[test]
-    fn node_paths_are_parent_label_and_index() {
-        assert_eq!(node_path("Main", "Sequence", 0), "Main/Sequence[0]");
-        assert_eq!(node_path("A/B[3]", "x", 1234567), "A/B[3]/x[1234567]");
-        assert_eq!(
-            node_path("", "y", usize::MAX),
-            format!("/y[{}]", usize::MAX)
-        );
     }
 }

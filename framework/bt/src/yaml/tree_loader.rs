@@ -267,10 +267,12 @@ impl TreeLoader {
             blackboard: self.blackboard(),
             nodes: Vec::with_capacity(nodes),
             errors: Vec::new(),
+            paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
         };
         let root = builder.build_tree(&main, ScopeId::ROOT, &main);
+        builder.finish_paths();
         let TreeBuilder {
             blackboard,
             nodes,
@@ -346,6 +348,7 @@ impl TreeLoader {
             blackboard: self.blackboard(),
             nodes: Vec::new(),
             errors: Vec::new(),
+            paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
         };
