@@ -72,6 +72,7 @@ mod env;
 mod error;
 mod eval;
 mod lexer;
+mod operators;
 mod parser;
 mod program;
 mod script_type;

@@ -21,16 +21,18 @@
 //! left side of an assignment must be a name at parse time (BehaviorTree.CPP fails when it
 //! runs).
 
-use super::ast::{AssignOp, BinaryOp, CompareOp, Expr, ExprId, UnaryOp};
+use super::ast::{AssignOp, Expr, ExprId, UnaryOp};
 use std::cell::Cell;
 use std::sync::Arc;
 
 use super::lexer::{Tok, Token, tokenize_into};
+use super::operators::{assignment_op, binary_op, compare_op, left_binding_power};
 use super::{ScriptError, ScriptValue};
 
-const ASSIGNMENT_BP: u8 = 2;
-const TERNARY_BP: u8 = 4;
-const COMPARISON_BP: u8 = 10;
+/// The binding powers the parser itself compares with (the others are in `operators`).
+pub(super) const ASSIGNMENT_BP: u8 = 2;
+pub(super) const TERNARY_BP: u8 = 4;
+pub(super) const COMPARISON_BP: u8 = 10;
 const PREFIX_BP: u8 = 20;
 
 /// The deepest nesting accepted (parentheses, prefix operators, right-hand operands): the
@@ -459,61 +461,4 @@ impl Parser<'_> {
         let expr = self.push(Expr::Compare { first, link });
         Ok((expr, depth))
     }
-}
-
-fn left_binding_power(tok: &Tok) -> Option<u8> {
-    Some(match tok {
-        Tok::ColonEq | Tok::Eq | Tok::PlusEq | Tok::MinusEq | Tok::StarEq | Tok::SlashEq => {
-            ASSIGNMENT_BP
-        }
-        Tok::Question => TERNARY_BP,
-        Tok::PipePipe => 6,
-        Tok::AmpAmp => 8,
-        Tok::EqEq | Tok::BangEq | Tok::Lt | Tok::Gt | Tok::LtEq | Tok::GtEq => COMPARISON_BP,
-        Tok::Pipe | Tok::Caret => 12,
-        Tok::Amp => 14,
-        Tok::Plus | Tok::Minus | Tok::DotDot => 16,
-        Tok::Star | Tok::Slash => 18,
-        _ => return None,
-    })
-}
-
-fn assignment_op(tok: &Tok) -> Option<AssignOp> {
-    Some(match tok {
-        Tok::ColonEq => AssignOp::Create,
-        Tok::Eq => AssignOp::Set,
-        Tok::PlusEq => AssignOp::Add,
-        Tok::MinusEq => AssignOp::Sub,
-        Tok::StarEq => AssignOp::Mul,
-        Tok::SlashEq => AssignOp::Div,
-        _ => return None,
-    })
-}
-
-fn compare_op(tok: &Tok) -> Option<CompareOp> {
-    Some(match tok {
-        Tok::EqEq => CompareOp::Eq,
-        Tok::BangEq => CompareOp::Ne,
-        Tok::Lt => CompareOp::Lt,
-        Tok::Gt => CompareOp::Gt,
-        Tok::LtEq => CompareOp::Le,
-        Tok::GtEq => CompareOp::Ge,
-        _ => return None,
-    })
-}
-
-fn binary_op(tok: &Tok) -> Option<BinaryOp> {
-    Some(match tok {
-        Tok::Plus => BinaryOp::Add,
-        Tok::Minus => BinaryOp::Sub,
-        Tok::Star => BinaryOp::Mul,
-        Tok::Slash => BinaryOp::Div,
-        Tok::DotDot => BinaryOp::Concat,
-        Tok::Amp => BinaryOp::BitAnd,
-        Tok::Pipe => BinaryOp::BitOr,
-        Tok::Caret => BinaryOp::BitXor,
-        Tok::AmpAmp => BinaryOp::And,
-        Tok::PipePipe => BinaryOp::Or,
-        _ => return None,
-    })
 }

@@ -20,8 +20,13 @@ pub struct NodePath {
 impl NodePath {
     /// The path.
     pub fn as_str(&self) -> &str {
-        // The builder only hands out ranges it wrote whole paths into.
-        self.text.get(self.range.clone()).unwrap_or("")
+        // An observer reads a path per status change, so this skips `str::get`'s two
+        // character-boundary checks (a sixth of a traced tick's cost).
+        let bytes = self.text.as_bytes().get(self.range.clone()).unwrap_or(&[]);
+        // SAFETY: `range` is private and only ever `0..len` of its own text (`from`,
+        // `default`) or a range `PathBuffer` recorded as the buffer's length before and after
+        // appending whole strings, so both ends are character boundaries of `text`.
+        unsafe { std::str::from_utf8_unchecked(bytes) }
     }
 }
 
