@@ -267,10 +267,12 @@ impl TreeLoader {
             blackboard: self.blackboard(),
             nodes: Vec::with_capacity(nodes),
             errors: Vec::new(),
+            paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
         };
         let root = builder.build_tree(&main, ScopeId::ROOT, &main);
+        builder.finish_paths();
         let TreeBuilder {
             blackboard,
             nodes,
@@ -309,10 +311,10 @@ impl TreeLoader {
         trees.sort_by_key(|(file, d)| (*file, d.root.position));
         let mut models = BTreeMap::new();
         fn collect(node: &NodeAst, registry: &Registry, out: &mut BTreeMap<String, NodeModel>) {
-            if !out.contains_key(&node.type_name)
+            if !out.contains_key(node.type_name.as_str())
                 && let Some(model) = registry.model(&node.type_name)
             {
-                out.insert(node.type_name.clone(), model.clone());
+                out.insert(node.type_name.to_string(), model.clone());
             }
             for child in &node.children {
                 collect(child, registry, out);
@@ -346,6 +348,7 @@ impl TreeLoader {
             blackboard: self.blackboard(),
             nodes: Vec::new(),
             errors: Vec::new(),
+            paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
         };
