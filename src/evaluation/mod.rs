@@ -33,13 +33,13 @@ pub use ablation::{
 };
 pub use episode_record::{EpisodeRecord, FaultRecord, read_records};
 pub use eval_error::EvalError;
+pub use paper_studies::{
+    PAPER_BEST_HEIGHT, PAPER_CORRECTIONS_PER_PLACEMENT, PAPER_CROSSOVER_OFFSET,
+    PAPER_EPSILON_SUCCESS, PaperStudies, StudyRow, StudySweep,
+};
 pub use placement_observer::{PlacementObserver, PlacementStep};
 pub use placement_setup::{
     Setup, UnknownSetup, open_placement_backend, placement_tree, placement_variants,
-};
-pub use paper_studies::{
-    PAPER_BEST_HEIGHT, PAPER_CORRECTIONS_PER_PLACEMENT, PAPER_CROSSOVER_OFFSET,
-    PAPER_EPSILON_SUCCESS, PaperStudies, StudySweep,
 };
 pub use plots::{PLOT_NAMES, write_paper_figure, write_plots};
 pub use report::{report_markdown, write_report};

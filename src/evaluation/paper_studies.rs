@@ -3,7 +3,7 @@
 //! sweeps, for one figure that draws our curves beside the paper's numbers
 //! (`tightpack eval paper`).
 //!
-//! The paper gives numbers for two of the studies and a finding for the other two; what is
+//! Each study is read from its sweep's `summary.csv`. The paper gives numbers for two of the studies and a finding for the other two; what is
 //! drawn for each:
 //!
 //! - **ε**: run success at "0 to 1.25 times the noise level": 7.2 %, 42.2 %, 99.4 %, 100 %. The
@@ -19,7 +19,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{EvalError, Summary, merge_shards};
+use super::EvalError;
 
 /// The paper's run success over ε (multiple of the noise level's largest translation, success
 /// fraction): the text's four rates, at the multiples this module's docs explain.
@@ -36,28 +36,124 @@ pub const PAPER_CROSSOVER_OFFSET: f64 = 0.05;
 /// The paper's corrective actions per placement (V1, ε = 1.25 × noise): mean and sd.
 pub const PAPER_CORRECTIONS_PER_PLACEMENT: (f64, f64) = (1.03, 0.80);
 
-/// One study's sweep: its directory's name (the series' label) and its summary.
+/// The columns of one `summary.csv` row that the studies' figure draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyRow {
+    /// `variant`.
+    pub variant: String,
+    /// `noise`.
+    pub noise: String,
+    /// `parameter` (none for a variant without one: the adaptive push of the push baseline).
+    pub parameter: Option<f64>,
+    /// `success`: the run success (every object placed).
+    pub success: f64,
+    /// `collision_free_pushes`, over executed pushes.
+    pub collision_free_pushes: Option<f64>,
+    /// `placed_fraction`: targets within ε over target poses.
+    pub placed_fraction: f64,
+    /// `recall_10mm`: pose recall at 10 mm (true poses).
+    pub recall_10mm: Option<f64>,
+    /// `corrections_per_transfer`.
+    pub corrections_per_transfer: Option<f64>,
+}
+
+/// One study's sweep: its directory's name (the series' label) and its `summary.csv` rows.
 #[derive(Debug, Clone)]
 pub struct StudySweep {
     /// The output directory's file name (`placement_epsilon`, `placement_epsilon_loose`).
     pub label: String,
-    /// Its rows, recomputed from its `episodes.jsonl`.
-    pub summary: Summary,
+    /// Its rows, in the file's order.
+    pub rows: Vec<StudyRow>,
 }
 
 impl StudySweep {
-    /// Reads the sweep in `dir` (`sweep.json` and `episodes.jsonl`) and summarises it.
+    /// Reads `summary.csv` of the sweep in `dir` (the file every sweep writes and the
+    /// repository keeps; `episodes.jsonl` is not kept).
     pub fn read(dir: &Path) -> Result<StudySweep, EvalError> {
-        let (sweep, records) = merge_shards(&[dir.to_path_buf()])?;
-        let records: Vec<_> = records.into_iter().map(|(r, _)| r).collect();
+        let path = dir.join("summary.csv");
+        let text = std::fs::read_to_string(&path).map_err(|e| EvalError::io(&path, e))?;
         let label = dir
             .file_name()
             .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into());
         Ok(StudySweep {
             label,
-            summary: Summary::of(&sweep, &records),
+            rows: parse_summary(&text).map_err(|message| EvalError::io(&path, message))?,
         })
     }
+}
+
+/// The rows of a `summary.csv`, read by the header's names (an older sweep's file, written
+/// before later columns were added, reads the same).
+fn parse_summary(text: &str) -> Result<Vec<StudyRow>, String> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let column = |name: &str| -> Result<usize, String> {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("not a tightpack eval summary.csv: no column `{name}`"))
+    };
+    let [
+        variant,
+        noise,
+        parameter,
+        success,
+        free,
+        placed,
+        recall,
+        corrections,
+    ] = [
+        "variant",
+        "noise",
+        "parameter",
+        "success",
+        "collision_free_pushes",
+        "placed_fraction",
+        "recall_10mm",
+        "corrections_per_transfer",
+    ]
+    .map(column);
+    let (variant, noise, parameter, success) = (variant?, noise?, parameter?, success?);
+    let (free, placed, recall, corrections) = (free?, placed?, recall?, corrections?);
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let line_no = i + 2;
+        let cell = |k: usize| -> Result<&str, String> {
+            cells.get(k).copied().ok_or_else(|| {
+                format!(
+                    "line {line_no}: {} cells, fewer than the header's",
+                    cells.len()
+                )
+            })
+        };
+        let optional = |k: usize| -> Result<Option<f64>, String> {
+            let c = cell(k)?;
+            if c.is_empty() {
+                return Ok(None);
+            }
+            c.parse::<f64>().map(Some).map_err(|_| {
+                format!(
+                    "line {line_no}: `{c}` in column `{}` is not a number",
+                    header[k]
+                )
+            })
+        };
+        let number = |k: usize| -> Result<f64, String> {
+            optional(k)?.ok_or_else(|| format!("line {line_no}: column `{}` is empty", header[k]))
+        };
+        rows.push(StudyRow {
+            variant: cell(variant)?.to_string(),
+            noise: cell(noise)?.to_string(),
+            parameter: optional(parameter)?,
+            success: number(success)?,
+            collision_free_pushes: optional(free)?,
+            placed_fraction: number(placed)?,
+            recall_10mm: optional(recall)?,
+            corrections_per_transfer: optional(corrections)?,
+        });
+    }
+    Ok(rows)
 }
 
 /// The sweeps of the four studies; each may hold several (a touching grid and one with gaps).
@@ -95,19 +191,16 @@ impl PaperStudies {
     /// The studies beside the paper's numbers as a Markdown table: one row per study, the
     /// paper's figure and ours from each sweep.
     pub fn table_markdown(&self) -> String {
-        let mut out = String::from(
-            "| study | the paper | ours |\n|---|---|---|\n",
-        );
-        let per_sweep = |sweeps: &[StudySweep], cell: &dyn Fn(&Summary) -> String| {
+        let mut out = String::from("| study | the paper | ours |\n|---|---|---|\n");
+        let per_sweep = |sweeps: &[StudySweep], cell: &dyn Fn(&[StudyRow]) -> String| {
             sweeps
                 .iter()
-                .map(|s| format!("{}: {}", s.label, cell(&s.summary)))
+                .map(|s| format!("{}: {}", s.label, cell(&s.rows)))
                 .collect::<Vec<_>>()
                 .join("<br>")
         };
         let epsilon = per_sweep(&self.epsilon, &|s| {
-            s.rows
-                .iter()
+            s.iter()
                 .filter_map(|r| {
                     let x = r.parameter?;
                     Some(format!(
@@ -139,7 +232,6 @@ impl PaperStudies {
         ));
         let push = per_sweep(&self.push_baseline, &|s| {
             let adaptive = s
-                .rows
                 .iter()
                 .find(|r| r.parameter.is_none())
                 .map_or("-".to_string(), |r| percent(r.placed_fraction));
@@ -155,14 +247,13 @@ impl PaperStudies {
             PAPER_CROSSOVER_OFFSET * 100.0
         ));
         let correction = per_sweep(&self.correction, &|s| {
-            s.rows
-                .iter()
+            s.iter()
                 .map(|r| {
                     format!(
                         "{} {}: R@10mm {}, {} corrections per transfer",
                         r.variant,
                         r.noise,
-                        r.recall_at(0.01).map_or("-".into(), percent),
+                        r.recall_10mm.map_or("-".into(), percent),
                         r.corrections_per_transfer
                             .map_or("-".into(), |c| format!("{c:.2}"))
                     )
@@ -180,12 +271,10 @@ impl PaperStudies {
 
 /// `(parameter, value)` of the rows that have both, in row order.
 pub(crate) fn parameter_series(
-    summary: &Summary,
-    value: impl Fn(&super::SummaryRow) -> Option<f64>,
+    rows: &[StudyRow],
+    value: impl Fn(&StudyRow) -> Option<f64>,
 ) -> Vec<(f64, f64)> {
-    summary
-        .rows
-        .iter()
+    rows.iter()
         .filter_map(|r| Some((r.parameter?, value(r)?)))
         .filter(|(_, y)| y.is_finite())
         .collect()
@@ -193,4 +282,64 @@ pub(crate) fn parameter_series(
 
 fn percent(f: f64) -> String {
     format!("{:.1} %", f * 100.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CSV: &str = "variant,noise,parameter,n,success,collision_free_pushes,placed_fraction,recall_10mm,corrections_per_transfer\n\
+        V2 adaptive,high,,100,0.0000,0.8690,0.2267,0.61,0.0000\n\
+        V2 const 10mm,high,0.01,100,0.0500,,0.0711,,\n";
+
+    #[test]
+    fn a_summary_is_read_by_its_column_names_with_empty_cells_as_none() {
+        let rows = parse_summary(CSV).expect("a summary");
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].variant, "V2 adaptive");
+        assert_eq!(rows[0].parameter, None);
+        assert_eq!(rows[0].collision_free_pushes, Some(0.869));
+        assert_eq!(rows[1].parameter, Some(0.01));
+        assert_eq!(rows[1].success, 0.05);
+        assert_eq!(
+            (rows[1].recall_10mm, rows[1].collision_free_pushes),
+            (None, None)
+        );
+        assert_eq!(
+            parameter_series(&rows, |r| Some(r.placed_fraction)),
+            vec![(0.01, 0.0711)]
+        );
+    }
+
+    #[test]
+    fn a_file_that_is_no_summary_says_which_column_is_missing() {
+        assert_eq!(
+            parse_summary("seed,status\n1,ok\n"),
+            Err("not a tightpack eval summary.csv: no column `variant`".to_string())
+        );
+        assert_eq!(
+            parse_summary(&CSV.replace("0.0500", "many")),
+            Err("line 3: `many` in column `success` is not a number".to_string())
+        );
+    }
+
+    #[test]
+    fn the_table_sets_each_study_beside_the_papers_figure() {
+        let rows = parse_summary(CSV).expect("a summary");
+        let sweep = StudySweep {
+            label: "push".into(),
+            rows,
+        };
+        let studies = PaperStudies {
+            push_baseline: vec![sweep],
+            ..PaperStudies::default()
+        };
+        let table = studies.table_markdown();
+        assert!(
+            table.contains(
+                "| constant offset vs adaptive push | constant better only beyond 5 cm | push: placed: adaptive 22.7 %; constant 10 mm 7.1 % |"
+            ),
+            "{table}"
+        );
+    }
 }

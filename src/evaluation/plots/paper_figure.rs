@@ -12,7 +12,7 @@ use crate::evaluation::paper_studies::{
     PAPER_BEST_HEIGHT, PAPER_CORRECTIONS_PER_PLACEMENT, PAPER_CROSSOVER_OFFSET,
     PAPER_EPSILON_SUCCESS, StudySweep, parameter_series,
 };
-use crate::evaluation::{PaperStudies, SummaryRow};
+use crate::evaluation::{PaperStudies, StudyRow};
 
 /// The size of the whole figure, pixels.
 pub(super) const PAPER_FIGURE_SIZE: (u32, u32) = (1600, 1100);
@@ -41,7 +41,7 @@ pub(super) fn paper_figure<DB: DrawingBackend>(
 /// sweeps and dashed for later sweeps (a touching grid, then one with gaps).
 fn sweep_curves(
     sweeps: &[StudySweep],
-    quantities: &[(&str, &dyn Fn(&SummaryRow) -> Option<f64>)],
+    quantities: &[(&str, &dyn Fn(&StudyRow) -> Option<f64>)],
 ) -> Vec<Curve> {
     let mut curves = Vec::new();
     for (k, sweep) in sweeps.iter().enumerate() {
@@ -50,7 +50,7 @@ fn sweep_curves(
                 label: format!("{}: {name}", sweep.label),
                 colour: series_colour(q),
                 dashed: k > 0,
-                points: parameter_series(&sweep.summary, value),
+                points: parameter_series(&sweep.rows, value),
             });
         }
     }
@@ -65,7 +65,14 @@ fn panel<DB: DrawingBackend>(
     (y_name, y_range): (&str, Range<f64>),
     curves: &[Curve],
     paper: impl FnOnce(
-        &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+        &mut ChartContext<
+            '_,
+            DB,
+            Cartesian2d<
+                plotters::coord::types::RangedCoordf64,
+                plotters::coord::types::RangedCoordf64,
+            >,
+        >,
     ) -> Result<(), String>,
 ) -> Result<(), String> {
     let mut chart = ChartBuilder::on(area)
@@ -100,7 +107,12 @@ fn panel<DB: DrawingBackend>(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
         chart
-            .draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .draw_series(
+                curve
+                    .points
+                    .iter()
+                    .map(|&p| Circle::new(p, 4, colour.filled())),
+            )
             .map_err(err)?;
     }
     paper(&mut chart)?;
@@ -116,7 +128,11 @@ fn panel<DB: DrawingBackend>(
 
 /// A vertical black dashed line at `x` over `y_range`, labelled in the legend.
 fn paper_mark<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     x: f64,
     y_range: Range<f64>,
     label: &str,
@@ -154,11 +170,12 @@ fn epsilon_panel<DB: DrawingBackend>(
         &curves,
         |chart| {
             chart
-                .draw_series(
-                    PAPER_EPSILON_SUCCESS
-                        .iter()
-                        .map(|&p| Rectangle::new([(p.0 - 0.015, p.1 - 0.015), (p.0 + 0.015, p.1 + 0.015)], BLACK.filled())),
-                )
+                .draw_series(PAPER_EPSILON_SUCCESS.iter().map(|&p| {
+                    Rectangle::new(
+                        [(p.0 - 0.015, p.1 - 0.015), (p.0 + 0.015, p.1 + 0.015)],
+                        BLACK.filled(),
+                    )
+                }))
                 .map_err(err)?
                 .label("paper: run success (0.5×, 1× assumed)")
                 .legend(|(x, y)| Rectangle::new([(x, y - 4), (x + 8, y + 4)], BLACK.filled()));
@@ -184,7 +201,14 @@ fn height_panel<DB: DrawingBackend>(
         ("h (× the object's height)", -0.03..1.05),
         ("fraction", 0.0..1.02),
         &curves,
-        |chart| paper_mark(chart, PAPER_BEST_HEIGHT, 0.0..1.02, "paper: best at ¼, worse above"),
+        |chart| {
+            paper_mark(
+                chart,
+                PAPER_BEST_HEIGHT,
+                0.0..1.02,
+                "paper: best at ¼, worse above",
+            )
+        },
     )
 }
 
@@ -194,7 +218,9 @@ fn push_baseline_panel<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let mut curves = sweep_curves(
         sweeps,
-        &[("constant offset: targets placed", &|r| Some(r.placed_fraction))],
+        &[("constant offset: targets placed", &|r| {
+            Some(r.placed_fraction)
+        })],
     );
     let x_max = curves
         .iter()
@@ -202,12 +228,15 @@ fn push_baseline_panel<DB: DrawingBackend>(
         .fold(0.1_f64, f64::max);
     // Adaptive push has no offset: a level across the panel in the sweep's style.
     for (k, sweep) in sweeps.iter().enumerate() {
-        if let Some(adaptive) = sweep.summary.rows.iter().find(|r| r.parameter.is_none()) {
+        if let Some(adaptive) = sweep.rows.iter().find(|r| r.parameter.is_none()) {
             curves.push(Curve {
                 label: format!("{}: adaptive push: targets placed", sweep.label),
                 colour: series_colour(2),
                 dashed: k > 0,
-                points: vec![(0.0, adaptive.placed_fraction), (x_max, adaptive.placed_fraction)],
+                points: vec![
+                    (0.0, adaptive.placed_fraction),
+                    (x_max, adaptive.placed_fraction),
+                ],
             });
         }
     }
@@ -217,7 +246,14 @@ fn push_baseline_panel<DB: DrawingBackend>(
         ("constant offset (m)", 0.0..x_max * 1.05),
         ("fraction", 0.0..1.02),
         &curves,
-        |chart| paper_mark(chart, PAPER_CROSSOVER_OFFSET, 0.0..1.02, "paper: constant better only beyond 5 cm"),
+        |chart| {
+            paper_mark(
+                chart,
+                PAPER_CROSSOVER_OFFSET,
+                0.0..1.02,
+                "paper: constant better only beyond 5 cm",
+            )
+        },
     )
 }
 
@@ -234,9 +270,8 @@ fn correction_panel<DB: DrawingBackend>(
     };
     let mut curves = Vec::new();
     for (k, sweep) in sweeps.iter().enumerate() {
-        let by_variant = |variant: &str, value: &dyn Fn(&SummaryRow) -> Option<f64>| {
+        let by_variant = |variant: &str, value: &dyn Fn(&StudyRow) -> Option<f64>| {
             sweep
-                .summary
                 .rows
                 .iter()
                 .filter(|r| r.variant == variant)
@@ -244,9 +279,17 @@ fn correction_panel<DB: DrawingBackend>(
                 .collect::<Vec<_>>()
         };
         for (q, (label, variant, value)) in [
-            ("V1 recall at 10 mm", "V1", &(|r: &SummaryRow| r.recall_at(0.01)) as &dyn Fn(&SummaryRow) -> Option<f64>),
-            ("V2 recall at 10 mm", "V2", &|r: &SummaryRow| r.recall_at(0.01)),
-            ("V1 corrections per transferred object", "V1", &|r: &SummaryRow| r.corrections_per_transfer),
+            (
+                "V1 recall at 10 mm",
+                "V1",
+                &(|r: &StudyRow| r.recall_10mm) as &dyn Fn(&StudyRow) -> Option<f64>,
+            ),
+            ("V2 recall at 10 mm", "V2", &|r: &StudyRow| r.recall_10mm),
+            (
+                "V1 corrections per transferred object",
+                "V1",
+                &|r: &StudyRow| r.corrections_per_transfer,
+            ),
         ]
         .into_iter()
         .enumerate()
@@ -282,7 +325,9 @@ fn correction_panel<DB: DrawingBackend>(
                 ))
                 .map_err(err)?
                 .label("paper: 1.03 ± 0.80 corrections per placement")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
+                });
             Ok(())
         },
     )
