@@ -164,8 +164,10 @@ fn v1_is_drawn_expanded_as_the_whole_instance_tree() {
     let text = std::fs::read_to_string(&svg).expect("svg");
     let boxes = node_boxes(&text);
     let ids: BTreeSet<String> = boxes.iter().map(|(id, _)| id.clone()).collect();
-    let expected: BTreeSet<String> = (0..97).map(|i| format!("n{i}")).collect();
-    assert_eq!(ids, expected, "the 97 nodes V1 builds, each once");
+    // 103: each of V1's three DropHeld instances (two in the toppling subtrees, one in
+    // ReturnHeld) is a Fallback of DropAbove and ReleaseInPlace.
+    let expected: BTreeSet<String> = (0..103).map(|i| format!("n{i}")).collect();
+    assert_eq!(ids, expected, "the 103 nodes V1 builds, each once");
     assert_no_overlaps(&boxes);
     let png = dir.join("v1.png");
     run_ok(&[

@@ -206,7 +206,8 @@ fn the_page_shows_a_simulated_run_live() {
         minute,
         |v| v.as_u64().unwrap_or(0) > 20,
     );
-    assert!(tree_nodes.as_u64().unwrap_or(0) <= 97);
+    // At most the 103 nodes V1 builds.
+    assert!(tree_nodes.as_u64().unwrap_or(0) <= 103);
     // The counters rise while the run goes on, and the node statuses change with them.
     let first = page.wait_for(PICKS, Duration::from_secs(240), |v| {
         v.as_i64().unwrap_or(-1) >= 0
