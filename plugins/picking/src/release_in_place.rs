@@ -7,8 +7,8 @@
 //! walls by an inset (a bar hanging from the cup may tip as it falls), and from a bounded
 //! height above the bin's floor (a bar dropped from high bounces farther).
 
-use tightpack_workcell::motion_sequence::MotionStep;
 use tightpack_workcell::Pose;
+use tightpack_workcell::motion_sequence::MotionStep;
 use tightpack_workcell::scene::Bin;
 
 use crate::{StepSpeeds, retreat_step};
@@ -190,12 +190,15 @@ mod tests {
     fn the_steps_let_go_where_the_tool_is_and_check_the_object_left() {
         let steps = release_in_place_steps(0.1, &StepSpeeds::default());
         let names: Vec<String> = steps.iter().map(|s| format!("{s:?}")).collect();
-        assert_eq!(names[..4], [
-            "ExpectAttached(true)",
-            "Vacuum(false)",
-            "Dwell(0.5)",
-            "ExpectAttached(false)"
-        ]);
+        assert_eq!(
+            names[..4],
+            [
+                "ExpectAttached(true)",
+                "Vacuum(false)",
+                "Dwell(0.5)",
+                "ExpectAttached(false)"
+            ]
+        );
         assert_eq!(steps.len(), 5);
     }
 }

@@ -14,9 +14,10 @@ use tightpack_workcell::nalgebra::{
 };
 use tightpack_workcell::{CuboidModel, FaceAxis, ObjectEstimate, PointCloud, Pose};
 
+use crate::facet_growing::grow_segment_facets;
 use crate::{
     FaceRectangle, FacetGrowing, InstanceSegment, OrganisedCloud, PointToPlaneIcp,
-    fit_face_rectangle, grow_facets_in,
+    fit_face_rectangle,
 };
 
 /// Settings of cuboid pose estimation.
@@ -102,7 +103,7 @@ impl CuboidPoseEstimator {
         segment: &InstanceSegment,
         model: &CuboidModel,
     ) -> Option<CuboidFit> {
-        let (facets, labels) = grow_facets_in(cloud, &segment.pixels, &self.growing);
+        let (facets, labels) = grow_segment_facets(cloud, &segment.pixels, &self.growing);
         // Facets on the same plane are one face cut in parts (by an occluder, or by the tool
         // over a held object): each facet with the facets coplanar with it is a candidate face.
         let coplanar_with = |f: &crate::Facet| -> Vec<bool> {
@@ -140,7 +141,7 @@ impl CuboidPoseEstimator {
         let plane = crate::PlaneFit::fit(face_pixels.iter().map(|&i| &cloud.points[i]))
             .map(|p| p.oriented_towards(&cloud.camera_position()))
             .unwrap_or(facet.plane);
-        let on_face = |j: usize| labels[j] != u32::MAX && coplanar[labels[j] as usize];
+        let on_face = |j: usize| labels.facet_of(j).is_some_and(|l| coplanar[l as usize]);
         let rect = fit_face_rectangle(cloud, &face_pixels, &plane, on_face)?;
         let hidden_u = rect.occluded[0] || rect.occluded[1];
         let hidden_v = rect.occluded[2] || rect.occluded[3];

@@ -9,6 +9,7 @@ use std::collections::VecDeque;
 
 use tightpack_workcell::nalgebra::Vector3;
 
+use crate::facet_labels::{FacetLabels, NONE, OUTSIDE};
 use crate::{OrganisedCloud, PlaneFit};
 
 /// Thresholds of facet growing.
@@ -62,61 +63,77 @@ pub fn grow_facets(
     mask: Option<&[bool]>,
     params: &FacetGrowing,
 ) -> (Vec<Facet>, Vec<u32>) {
-    match mask {
+    let mut labels = FacetLabels::whole(cloud, mask);
+    let facets = match mask {
         // Seeds are tried in pixel order either way; with a mask only its pixels can seed.
-        Some(m) => grow(cloud, mask, (0..m.len()).filter(|&i| m[i]), params),
-        None => grow(cloud, None, 0..cloud.len(), params),
-    }
+        Some(m) => grow(cloud, &mut labels, (0..m.len()).filter(|&i| m[i]), params),
+        None => grow(cloud, &mut labels, 0..cloud.len(), params),
+    };
+    (facets, labels.into_image())
 }
 
 /// Grows facets over the pixels of one segment (sorted row-major): the segment's pixels are
 /// the only seeds, so the cost follows the segment's size, not the image's.
+///
+/// The same facets and label image as [`grow_facets`] with the segment's pixels as the mask.
 pub fn grow_facets_in(
     cloud: &OrganisedCloud,
     pixels: &[usize],
     params: &FacetGrowing,
 ) -> (Vec<Facet>, Vec<u32>) {
-    let mut mask = vec![false; cloud.len()];
-    for &i in pixels {
-        mask[i] = true;
-    }
-    let mut seeds = pixels.to_vec();
-    seeds.sort_unstable();
-    grow(cloud, Some(&mask), seeds, params)
+    let (facets, labels) = grow_segment_facets(cloud, pixels, params);
+    (facets, labels.into_image())
 }
 
+/// [`grow_facets_in`] with the labels kept over the segment's bounding box (grown by a pixel)
+/// only: filling a whole-image label image and mask per segment cost more than the growth.
+pub(crate) fn grow_segment_facets(
+    cloud: &OrganisedCloud,
+    pixels: &[usize],
+    params: &FacetGrowing,
+) -> (Vec<Facet>, FacetLabels) {
+    let mut labels = FacetLabels::around(cloud, pixels);
+    let mut seeds = pixels.to_vec();
+    seeds.sort_unstable();
+    let facets = grow(cloud, &mut labels, seeds, params);
+    (facets, labels)
+}
+
+/// Grows the facets from `seeds` over the pixels free in `labels` (which it fills).
 fn grow(
     cloud: &OrganisedCloud,
-    mask: Option<&[bool]>,
+    labels: &mut FacetLabels,
     seeds: impl IntoIterator<Item = usize>,
     params: &FacetGrowing,
-) -> (Vec<Facet>, Vec<u32>) {
-    const NONE: u32 = u32::MAX;
-    let n = cloud.len();
-    let usable = |i: usize| cloud.has_normal(i) && mask.is_none_or(|m| m[i]);
+) -> Vec<Facet> {
     let cos_neighbour = params.neighbour_angle_deg.to_radians().cos();
     let cos_facet = params.facet_angle_deg.to_radians().cos();
     let cos_seed = params.seed_angle_deg.to_radians().cos();
-    let mut labels = vec![NONE; n];
     let mut facets = Vec::new();
     let mut queue = VecDeque::new();
     let mut members = Vec::new();
     let camera = cloud.camera_position();
     for seed in seeds {
-        if labels[seed] != NONE || !usable(seed) {
+        // A free slot is inside the mask; `has_normal` completes the pixel's usability.
+        let (seed_slot, around) = labels.around_pixel(seed);
+        if labels.get(seed_slot) != NONE || !cloud.has_normal(seed) {
             continue;
         }
         let ns = cloud.normals[seed];
-        let smooth = cloud
-            .neighbours4(seed)
-            .all(|j| usable(j) && cloud.normals[j].dot(&ns) >= cos_seed);
+        // A neighbour that is already in a facet is still usable here: only the mask and the
+        // normal count.
+        let smooth = around.into_iter().flatten().all(|(j, sj)| {
+            labels.get(sj) != OUTSIDE
+                && cloud.has_normal(j)
+                && cloud.normals[j].dot(&ns) >= cos_seed
+        });
         if !smooth {
             continue;
         }
         let label = facets.len() as u32;
         members.clear();
         queue.clear();
-        labels[seed] = label;
+        labels.set(seed_slot, label);
         queue.push_back(seed);
         let mut normal_sum: Vector3<f64> = Vector3::zeros();
         while let Some(i) = queue.pop_front() {
@@ -124,8 +141,9 @@ fn grow(
             normal_sum += cloud.normals[i];
             let mean = normal_sum.normalize();
             let (pi, ni) = (cloud.points[i], cloud.normals[i]);
-            for j in cloud.neighbours4(i) {
-                if labels[j] != NONE || !usable(j) {
+            let (_, around) = labels.around_pixel(i);
+            for (j, sj) in around.into_iter().flatten() {
+                if labels.get(sj) != NONE || !cloud.has_normal(j) {
                     continue;
                 }
                 let nj = cloud.normals[j];
@@ -135,7 +153,7 @@ fn grow(
                 if ni.dot(&(cloud.points[j] - pi)).abs() > params.plane_step {
                     continue;
                 }
-                labels[j] = label;
+                labels.set(sj, label);
                 queue.push_back(j);
             }
         }
@@ -149,13 +167,14 @@ fn grow(
             }),
             None => {
                 for &i in &members {
-                    labels[i] = NONE;
+                    let (slot, _) = labels.around_pixel(i);
+                    labels.set(slot, NONE);
                 }
             }
         }
     }
-    extend_to_planes(cloud, mask, params, &mut facets, &mut labels);
-    (facets, labels)
+    extend_to_planes(cloud, params, &mut facets, labels);
+    facets
 }
 
 /// Normals are blurred over the averaging window next to a crease or a tilt change, so growth
@@ -165,12 +184,10 @@ fn grow(
 /// refitted.
 fn extend_to_planes(
     cloud: &OrganisedCloud,
-    mask: Option<&[bool]>,
     params: &FacetGrowing,
     facets: &mut [Facet],
-    labels: &mut [u32],
+    labels: &mut FacetLabels,
 ) {
-    const NONE: u32 = u32::MAX;
     let tolerances: Vec<f64> = facets
         .iter()
         .map(|f| params.edge_plane_distance.max(3.0 * f.plane.rms))
@@ -180,18 +197,19 @@ fn extend_to_planes(
         .flat_map(|f| f.pixels.iter().copied())
         .collect();
     while let Some(i) = queue.pop_front() {
-        let label = labels[i];
+        let (slot, around) = labels.around_pixel(i);
+        let label = labels.get(slot);
         let facet = &mut facets[label as usize];
-        for j in cloud.neighbours4(i) {
-            if labels[j] != NONE
+        for (j, sj) in around.into_iter().flatten() {
+            // A pixel outside the mask is `OUTSIDE`, never `NONE`.
+            if labels.get(sj) != NONE
                 || !cloud.valid[j]
-                || mask.is_some_and(|m| !m[j])
                 || facet.plane.distance(&cloud.points[j]).abs() > tolerances[label as usize]
                 || (cloud.points[j] - cloud.points[i]).norm() > params.plane_step * 3.0
             {
                 continue;
             }
-            labels[j] = label;
+            labels.set(sj, label);
             facet.pixels.push(j);
             queue.push_back(j);
         }

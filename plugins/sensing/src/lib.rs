@@ -39,6 +39,7 @@ mod cuboid_pose;
 mod face_rectangle;
 mod facet_adjacency;
 mod facet_growing;
+mod facet_labels;
 mod grasp_face_check;
 mod instance_mask_segmenter;
 mod instance_segmenter;

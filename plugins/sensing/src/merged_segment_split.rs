@@ -12,7 +12,8 @@ use tightpack_workcell::nalgebra::{Point2, Vector2};
 use tightpack_workcell::{CuboidModel, FaceAxis};
 
 use crate::face_rectangle::convex_hull;
-use crate::{FacetGrowing, InstanceSegment, OrganisedCloud, PlaneFit, grow_facets_in};
+use crate::facet_growing::grow_segment_facets;
+use crate::{FacetGrowing, InstanceSegment, OrganisedCloud, PlaneFit};
 
 /// Points counted per rectangle hypothesis: one in this many.
 const SAMPLE: usize = 4;
@@ -64,7 +65,7 @@ impl MergedSegmentSplit {
         first_id: u32,
     ) -> Vec<InstanceSegment> {
         // The plane of the segment's largest facet (a merged segment may also hold side faces).
-        let (facets, _) = grow_facets_in(cloud, &segment.pixels, growing);
+        let (facets, _) = grow_segment_facets(cloud, &segment.pixels, growing);
         let Some(largest) = facets.iter().max_by_key(|f| f.pixels.len()) else {
             return vec![segment.clone()];
         };
