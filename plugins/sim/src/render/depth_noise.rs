@@ -35,11 +35,13 @@ pub fn measure_depth<R: Rng + ?Sized>(
 
     let mut measured = vec![0.0f32; ideal.len()];
     let edge_dropout = noise.edge_dropout.min(1.0);
-    let mut edges = vec![0u8; width];
+    // Flags as wide as the depths they compare, so that the edge test runs on whole vectors.
+    let mut edges = vec![0u32; width];
     let ziggurat = Ziggurat::get();
     // One random word per pixel for the axial noise, drawn a row at a time (a bulk fill of
     // the stream is much cheaper than a call per pixel).
-    let mut words = vec![0u8; 4 * width];
+    // `fill` draws the bytes `fill_bytes` would and reads them as little-endian words.
+    let mut words = vec![0u32; width];
     let mut kept = vec![false; width];
     let mut normals = vec![0.0f32; width];
     let mut rejected: Vec<(usize, u32)> = Vec::with_capacity(width);
@@ -65,7 +67,7 @@ pub fn measure_depth<R: Rng + ?Sized>(
             row
         };
         let out = &mut measured[row_start..row_start + width];
-        rng.fill_bytes(&mut words);
+        rng.fill(&mut words[..]);
         if edge_dropout > 0.0 {
             mark_row_edges(row, above, below, edge_threshold, &mut edges);
         }
@@ -93,13 +95,8 @@ pub fn measure_depth<R: Rng + ?Sized>(
             // The rejected pixels are noted as they are met (about 1 in 80, so almost every
             // row has some): the second pass visits only them, in pixel order.
             rejected.clear();
-            for (u, ((n, &keep), word)) in normals
-                .iter_mut()
-                .zip(&kept)
-                .zip(words.chunks_exact(4))
-                .enumerate()
-            {
-                let bits = u32::from_le_bytes([word[0], word[1], word[2], word[3]]);
+            for (u, ((n, &keep), word)) in normals.iter_mut().zip(&kept).zip(&words).enumerate() {
+                let bits = *word;
                 let (x, inside) = ziggurat.sample_inside(bits);
                 *n = if keep { x } else { 0.0 };
                 if keep & !inside {
@@ -134,8 +131,8 @@ pub fn measure_depth<R: Rng + ?Sized>(
 /// differs by more than `threshold`. `above` and `below` are the neighbouring rows (the row
 /// itself at the image border, which makes no edge). Written as flag arithmetic over whole
 /// rows, which the compiler vectorises.
-fn mark_row_edges(row: &[f32], above: &[f32], below: &[f32], threshold: f32, edges: &mut [u8]) {
-    let breaks = |a: f32, b: f32| ((a <= 0.0) | (b <= 0.0) | ((a - b).abs() > threshold)) as u8;
+fn mark_row_edges(row: &[f32], above: &[f32], below: &[f32], threshold: f32, edges: &mut [u32]) {
+    let breaks = |a: f32, b: f32| ((a <= 0.0) | (b <= 0.0) | ((a - b).abs() > threshold)) as u32;
     for (((e, &z), &a), &b) in edges.iter_mut().zip(row).zip(above).zip(below) {
         *e = breaks(z, a) | breaks(z, b);
     }
@@ -260,7 +257,7 @@ mod tests {
 
         let mut measured = vec![0.0f32; ideal.len()];
         let edge_dropout = noise.edge_dropout.min(1.0);
-        let mut edges = vec![0u8; width];
+        let mut edges = vec![0u32; width];
         let ziggurat = Ziggurat::get();
         // One random word per pixel for the axial noise, drawn a row at a time (a bulk fill of
         // the stream is much cheaper than a call per pixel).

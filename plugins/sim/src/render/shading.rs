@@ -53,22 +53,24 @@ pub(crate) fn shade_with_depth_and_mask(
     let ambient = light.ambient as f32;
     let intensity = light.intensity as f32;
     let peak = (ambient + intensity).max(f32::MIN_POSITIVE);
-    // Radiance is quantised to RADIANCE_LEVELS steps of [0, peak]; each solid gets a table
-    // from radiance level to its shaded sRGB colour, so a pixel costs one lookup.
-    let palettes: Vec<[[u8; 3]; RADIANCE_LEVELS]> = solids
-        .iter()
-        .map(|s| {
-            let albedo = s.colour.map(|c| to_linear[c as usize]);
-            std::array::from_fn(|level| {
-                let radiance = peak * level as f32 / (RADIANCE_LEVELS - 1) as f32;
-                albedo.map(|a| to_srgb[linear_index(a * radiance)])
-            })
-        })
-        .collect();
+    // Radiance is quantised to RADIANCE_LEVELS steps of [0, peak]; each solid gets a row of
+    // one flat table from radiance level to its shaded sRGB colour, so a pixel costs one
+    // lookup. A last row, all background colour, serves the pixels that see nothing: the
+    // lookup needs no branch.
+    let mut palette: Vec<[u8; 3]> = Vec::with_capacity((solids.len() + 1) * RADIANCE_LEVELS);
+    for s in solids {
+        let albedo = s.colour.map(|c| to_linear[c as usize]);
+        palette.extend((0..RADIANCE_LEVELS).map(|level| {
+            let radiance = peak * level as f32 / (RADIANCE_LEVELS - 1) as f32;
+            albedo.map(|a| to_srgb[linear_index(a * radiance)])
+        }));
+    }
+    let background_row = (solids.len() * RADIANCE_LEVELS) as u32;
+    palette.extend([BACKGROUND_COLOUR; RADIANCE_LEVELS]);
     let light_c: Vector3<f32> = (camera_from_base * light.position).coords.cast::<f32>();
     // On a flat face n·(L − p) is the same for every point p of the face: the light's height
     // above the face's plane. Only the distance |L − p| changes from pixel to pixel.
-    let faces: Vec<(f32, usize, u16)> = raster
+    let faces: Vec<(f32, u32, u16)> = raster
         .surfaces
         .iter()
         .map(|s| {
@@ -77,7 +79,7 @@ pub(crate) fn shade_with_depth_and_mask(
                 .map_or(0, |k| k.saturating_add(1));
             (
                 s.camera_normal.dot(&light_c) - s.plane_offset,
-                s.solid as usize,
+                s.solid * RADIANCE_LEVELS as u32,
                 label,
             )
         })
@@ -91,54 +93,54 @@ pub(crate) fn shade_with_depth_and_mask(
         .collect();
 
     let n = raster.surface.len();
-    let mut colour = vec![BACKGROUND_COLOUR; n];
-    depth.clear();
-    depth.resize(n, 0.0);
+    // Every pixel of the colour, depth and mask is written below: the colour and mask are
+    // built row by row, and a depth buffer kept from the last frame is not cleared first.
+    let mut colour = Vec::with_capacity(n);
+    if depth.len() != n || width == 0 {
+        depth.clear();
+        depth.resize(n, 0.0);
+    }
     mask.clear();
-    mask.resize(n, 0);
+    mask.reserve(n);
     if width == 0 {
+        colour.resize(n, BACKGROUND_COLOUR);
+        mask.resize(n, 0);
         return colour;
     }
     // Per row, in three steps so that the arithmetic of the middle one runs on whole rows
-    // (the compiler vectorises it): gather each pixel's face, compute its light level, look
-    // its colour up.
+    // (the compiler vectorises it): gather each pixel's face, compute its palette entry (its
+    // solid's row and its light level), look its colour up.
     let mut heights = vec![0.0f32; width];
-    let mut solid_of = vec![0usize; width];
-    let mut levels = vec![0u32; width];
+    let mut row_of = vec![0u32; width];
+    let mut entries = vec![0u32; width];
     let rows = raster
         .surface
         .chunks_exact(width)
         .zip(raster.inverse_depth.chunks_exact(width))
-        .zip(colour.chunks_exact_mut(width))
-        .zip(
-            depth
-                .chunks_exact_mut(width)
-                .zip(mask.chunks_exact_mut(width)),
-        );
-    for (v, (((surfaces, inverse_depths), out), (depth_row, mask_row))) in rows.enumerate() {
+        .zip(depth.chunks_exact_mut(width));
+    for (v, ((surfaces, inverse_depths), depth_row)) in rows.enumerate() {
         let ray_y = ((v as f64 - intrinsics.cy) / intrinsics.fy) as f32;
-        for (((h, solid), label), &s) in heights
-            .iter_mut()
-            .zip(solid_of.iter_mut())
-            .zip(mask_row.iter_mut())
-            .zip(surfaces)
-        {
-            (*h, *solid, *label) = if s == NO_SURFACE {
-                (0.0, 0, 0)
-            } else {
-                faces[s as usize]
-            };
-        }
-        for ((((level, d), &h), &w), &rx) in levels
+        mask.extend(heights.iter_mut().zip(row_of.iter_mut()).zip(surfaces).map(
+            |((h, row), &s)| {
+                let label;
+                (*h, *row, label) = if s == NO_SURFACE {
+                    (0.0, background_row, 0)
+                } else {
+                    faces[s as usize]
+                };
+                label
+            },
+        ));
+        for ((((entry, d), (&h, &row)), &w), &rx) in entries
             .iter_mut()
             .zip(depth_row.iter_mut())
-            .zip(&heights)
+            .zip(heights.iter().zip(&row_of))
             .zip(inverse_depths)
             .zip(&ray_x)
         {
             // The surface point p = z · (rx, ray_y, 1); Lambert is h / |L − p| for a face
             // turned to the light (h > 0), else 0. Background pixels (w = 0) come out as
-            // garbage levels here and are skipped below.
+            // garbage levels here, within the palette's row of background colour.
             let z = 1.0 / w.max(f32::MIN_POSITIVE);
             *d = if w > 0.0 { z } else { 0.0 };
             let dx = light_c.x - rx * z;
@@ -147,16 +149,25 @@ pub(crate) fn shade_with_depth_and_mask(
             let lambert = (h.max(0.0) / (dx * dx + dy * dy + dz * dz).sqrt()).min(1.0);
             // Lambert + ambient as a palette level (truncating a non-negative value rounds,
             // thanks to the 0.5 in `ambient_level`).
-            *level =
-                ((ambient_level + level_scale * lambert) as u32).min(RADIANCE_LEVELS as u32 - 1);
+            *entry = row + palette_level(ambient_level + level_scale * lambert);
         }
-        for (u, o) in out.iter_mut().enumerate() {
-            if surfaces[u] != NO_SURFACE {
-                *o = palettes[solid_of[u]][levels[u] as usize];
-            }
-        }
+        colour.extend(entries.iter().map(|&e| palette[e as usize]));
     }
     colour
+}
+
+/// The palette level of a light level: truncated, saturated to `[0, RADIANCE_LEVELS − 1]`
+/// (NaN is 0), which is `(x as u32).min(RADIANCE_LEVELS − 1)`. Written in float and bit
+/// operations that baseline x86-64 does on whole vectors (it converts floats to unsigned
+/// integers a value at a time): the clamped value `c` plus 2²³ is `2²³ + round(c)` exactly
+/// (ties to even; whole numbers are spaced 1 apart there), whose low bits are `round(c)`; one
+/// less where that rounded up is `trunc(c)`.
+fn palette_level(x: f32) -> u32 {
+    const SHIFT: f32 = 8_388_608.0;
+    let c = x.max(0.0).min((RADIANCE_LEVELS - 1) as f32);
+    let shifted = c + SHIFT;
+    let rounded = shifted.to_bits() - SHIFT.to_bits();
+    rounded - u32::from(shifted - SHIFT > c)
 }
 
 /// Steps of light level between darkness and the brightest lit face.
@@ -214,6 +225,40 @@ fn linear_to_srgb(linear: f32) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The clamped conversion gives the level of the saturating unsigned one, on every
+    /// value a light level can take and on the special ones.
+    #[test]
+    fn palette_levels_are_the_saturated_truncations() {
+        let reference = |x: f32| (x as u32).min(RADIANCE_LEVELS as u32 - 1);
+        let specials = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MAX,
+            f32::MIN,
+            -0.0,
+            0.0,
+            f32::MIN_POSITIVE,
+            254.999_98,
+            255.0,
+            255.000_02,
+            255.999_98,
+            256.0,
+            2_147_483_520.0,
+            2_147_483_648.0,
+            4_294_967_296.0,
+        ];
+        for x in specials {
+            assert_eq!(palette_level(x), reference(x), "{x}");
+        }
+        // Every float from -2 to 512 (all the values a light level takes, and beyond).
+        let (lo, hi) = ((-2.0f32).to_bits(), 512.0f32.to_bits());
+        for bits in (0..=hi).chain(0x8000_0000..=lo) {
+            let x = f32::from_bits(bits);
+            assert_eq!(palette_level(x), reference(x), "{x}");
+        }
+    }
 
     #[test]
     fn srgb_round_trips_through_linear() {

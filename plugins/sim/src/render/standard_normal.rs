@@ -67,7 +67,8 @@ impl Ziggurat {
         let i = (bits & 0x7f) as usize;
         // 24 uniform bits: u in [0, 1).
         let x = (bits >> 8) as f32 * (1.0 / 16_777_216.0) * self.x[i];
-        let signed = if bits & 0x80 != 0 { -x } else { x };
+        // Bit 7 is the sign: negation flips the float's sign bit, here without a branch.
+        let signed = f32::from_bits(x.to_bits() ^ ((bits & 0x80) << 24));
         (signed, x < self.x[i + 1])
     }
 
