@@ -38,9 +38,7 @@ pub struct FaceRectangle {
 
 /// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise, no repeated point.
 pub(crate) fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
-    let mut pts: Vec<Point2<f64>> = points.to_vec();
-    // Unstable is exact here: points that compare equal have the same bits (and are deduped).
-    pts.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut pts = sorted_by_total_order(points);
     pts.dedup();
     if pts.len() < 3 {
         return pts;
@@ -67,6 +65,34 @@ pub(crate) fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
         hull.pop();
     }
     hull
+}
+
+/// `points` sorted by (x, y) in [`f64::total_cmp`]'s order, through integer keys that order
+/// as it does (one comparison of two words a pair, not two float-order transforms). Unstable
+/// is exact here: equal keys are points with the same bits.
+fn sorted_by_total_order(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+    let mut keys: Vec<u128> = points
+        .iter()
+        .map(|p| u128::from(order_key(p.x)) << 64 | u128::from(order_key(p.y)))
+        .collect();
+    keys.sort_unstable();
+    keys.iter()
+        .map(|&k| Point2::new(from_order_key((k >> 64) as u64), from_order_key(k as u64)))
+        .collect()
+}
+
+/// An unsigned key that orders as [`f64::total_cmp`]: `total_cmp` compares the bits as a
+/// signed integer with the magnitude bits of negative values flipped; flipping the sign bit
+/// too turns that signed order into the unsigned one.
+fn order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    bits ^ ((((bits as i64) >> 63) as u64) >> 1) ^ (1 << 63)
+}
+
+/// The float whose [`order_key`] is `key`.
+fn from_order_key(key: u64) -> f64 {
+    let bits = key ^ (1 << 63);
+    f64::from_bits(bits ^ ((((bits as i64) >> 63) as u64) >> 1))
 }
 
 /// The angle in `[0, π/2)` of the minimum-area rectangle enclosing the hull.
@@ -311,6 +337,63 @@ fn side_turn(s: usize, side_points: &[(usize, f64, f64)]) -> Option<(f64, f64)> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The keys order as `total_cmp` and give back the very bits, on the special values and
+    /// on pseudo-random bit patterns (NaNs of both signs included).
+    #[test]
+    fn order_keys_order_as_total_cmp_and_round_trip() {
+        let mut values = vec![
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..2000 {
+            // xorshift64*: bit patterns spread over every exponent and sign.
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            values.push(f64::from_bits(state.wrapping_mul(0x2545_f491_4f6c_dd1d)));
+        }
+        for &a in &values {
+            assert_eq!(from_order_key(order_key(a)).to_bits(), a.to_bits());
+            for &b in values.iter().take(200) {
+                assert_eq!(order_key(a).cmp(&order_key(b)), a.total_cmp(&b), "{a} {b}");
+            }
+        }
+        // The hull's sort gives the points of the float sort, bit for bit.
+        let points: Vec<Point2<f64>> = values
+            .chunks_exact(2)
+            .map(|c| Point2::new(c[0], c[1] % 4.0))
+            .chain([
+                Point2::new(0.0, 1.0),
+                Point2::new(-0.0, 1.0),
+                Point2::new(0.0, 1.0),
+            ])
+            .collect();
+        let mut by_float = points.clone();
+        by_float.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        let by_key: Vec<(u64, u64)> = sorted_by_total_order(&points)
+            .iter()
+            .map(|p| (p.x.to_bits(), p.y.to_bits()))
+            .collect();
+        let expected: Vec<(u64, u64)> = by_float
+            .iter()
+            .map(|p| (p.x.to_bits(), p.y.to_bits()))
+            .collect();
+        assert_eq!(by_key, expected);
+    }
 
     #[test]
     fn hull_of_a_square_with_interior_points() {

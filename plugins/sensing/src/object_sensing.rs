@@ -58,10 +58,6 @@ pub fn add_up_face_points(
     let k = face.axis.index();
     let [a, b] = CuboidModel::in_plane_axes(face.axis);
     let sign = if face.positive { 1.0 } else { -1.0 };
-    let mut in_segment = vec![false; cloud.len()];
-    for &i in &segment.pixels {
-        in_segment[i] = true;
-    }
     let normals = estimate.cloud.normals.get_or_insert_with(Vec::new);
     let labels = estimate.cloud.labels.get_or_insert_with(Vec::new);
     // Only the pixels inside the projection of the box can show its up face.
@@ -90,9 +86,19 @@ pub fn add_up_face_points(
         clamp(v_lo - 2.0, cloud.height),
         clamp(v_hi + 3.0, cloud.height),
     );
-    let pixels = (r0..r1).flat_map(|r| (c0..c1).map(move |c| r * cloud.width + c));
-    for i in pixels {
-        if !cloud.valid[i] || in_segment[i] {
+    // The segment's pixels inside that window (a window-sized mask, not an image-sized one).
+    let cols = c1.saturating_sub(c0);
+    let mut in_segment = vec![false; r1.saturating_sub(r0) * cols];
+    for &i in &segment.pixels {
+        let (r, c) = (i / cloud.width, i % cloud.width);
+        if (r0..r1).contains(&r) && (c0..c1).contains(&c) {
+            in_segment[(r - r0) * cols + (c - c0)] = true;
+        }
+    }
+    let pixels = (r0..r1).flat_map(|r| (c0..c1).map(move |c| (r, c)));
+    for (r, c) in pixels {
+        let i = r * cloud.width + c;
+        if !cloud.valid[i] || in_segment[(r - r0) * cols + (c - c0)] {
             continue;
         }
         let q = pose.inverse_transform_point(&cloud.points[i]);

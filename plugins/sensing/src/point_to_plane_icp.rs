@@ -46,6 +46,20 @@ pub struct IcpResult {
 
 /// The closest point of the box surface to `p` (model frame) and the outward normal there.
 pub fn closest_on_box(half: &Vector3<f64>, p: &Point3<f64>) -> (Point3<f64>, Vector3<f64>) {
+    let (q, face) = closest_on_box_face(half, p);
+    (q, face_normal(face))
+}
+
+/// The outward normal of face `k` of the box (`k = 2·axis + 1` on the positive side).
+fn face_normal(face: usize) -> Vector3<f64> {
+    let mut n = Vector3::zeros();
+    n[face / 2] = if face % 2 == 1 { 1.0 } else { -1.0 };
+    n
+}
+
+/// [`closest_on_box`] with the normal given as its face (`2·axis`, plus 1 on the positive
+/// side), so that the caller can look the face's normal in the base frame up.
+fn closest_on_box_face(half: &Vector3<f64>, p: &Point3<f64>) -> (Point3<f64>, usize) {
     let inside = (0..3).all(|k| p[k].abs() <= half[k]);
     let mut q = *p;
     if inside {
@@ -54,11 +68,9 @@ pub fn closest_on_box(half: &Vector3<f64>, p: &Point3<f64>) -> (Point3<f64>, Vec
             .map(|k| (k, half[k] - p[k].abs()))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((2, 0.0));
-        let s = if p[k] >= 0.0 { 1.0 } else { -1.0 };
-        q[k] = s * half[k];
-        let mut n = Vector3::zeros();
-        n[k] = s;
-        return (q, n);
+        let positive = p[k] >= 0.0;
+        q[k] = if positive { half[k] } else { -half[k] };
+        return (q, 2 * k + usize::from(positive));
     }
     for k in 0..3 {
         q[k] = p[k].clamp(-half[k], half[k]);
@@ -68,9 +80,7 @@ pub fn closest_on_box(half: &Vector3<f64>, p: &Point3<f64>) -> (Point3<f64>, Vec
         .map(|k| (k, p[k].abs() - half[k]))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap_or((2, 0.0));
-    let mut n = Vector3::zeros();
-    n[k] = if p[k] >= 0.0 { 1.0 } else { -1.0 };
-    (q, n)
+    (q, 2 * k + usize::from(p[k] >= 0.0))
 }
 
 impl PointToPlaneIcp {
@@ -95,10 +105,14 @@ impl PointToPlaneIcp {
             let mut upper = [0.0f64; 21];
             let mut jtr = [0.0f64; 6];
             let mut used = 0usize;
+            // The six face normals in the base frame, each rotated as a point's would be (the
+            // same product of the same operands, so the same bits), once an iteration.
+            let normals: [Vector3<f64>; 6] =
+                std::array::from_fn(|face| pose.rotation * face_normal(face));
             for p in points {
                 let pm = pose.inverse_transform_point(p);
-                let (qm, nm) = closest_on_box(&half, &pm);
-                let (q, n) = (pose * qm, pose.rotation * nm);
+                let (qm, face) = closest_on_box_face(&half, &pm);
+                let (q, n) = (pose * qm, normals[face]);
                 let r = n.dot(&(p - q));
                 if r.abs() > self.outlier_distance {
                     continue;
@@ -149,7 +163,7 @@ impl PointToPlaneIcp {
         let (mut inliers, mut sq) = (0usize, 0.0);
         for p in points {
             let pm = pose.inverse_transform_point(p);
-            let (qm, _) = closest_on_box(&half, &pm);
+            let (qm, _) = closest_on_box_face(&half, &pm);
             let d = (pm - qm).norm();
             if d <= self.inlier_distance {
                 inliers += 1;
