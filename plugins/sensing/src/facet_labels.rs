@@ -23,12 +23,15 @@ pub(crate) struct FacetLabels {
     c0: usize,
     rows: usize,
     cols: usize,
+    /// Whether any slot may be [`OUTSIDE`].
+    masked: bool,
     slots: Vec<u32>,
 }
 
 impl FacetLabels {
     /// The whole image of `cloud`; pixels outside `mask` (when given) are [`OUTSIDE`].
     pub(crate) fn whole(cloud: &OrganisedCloud, mask: Option<&[bool]>) -> Self {
+        let masked = mask.is_some();
         let slots = match mask {
             Some(m) => m
                 .iter()
@@ -43,6 +46,7 @@ impl FacetLabels {
             c0: 0,
             rows: cloud.height,
             cols: cloud.width,
+            masked,
             slots,
         }
     }
@@ -67,6 +71,7 @@ impl FacetLabels {
                 c0: 0,
                 rows: 0,
                 cols: 0,
+                masked: true,
                 slots: Vec::new(),
             };
         }
@@ -84,7 +89,19 @@ impl FacetLabels {
             c0,
             rows,
             cols,
+            masked: true,
             slots,
+        }
+    }
+
+    /// The slot of pixel `i`, inside the window. `WHOLE` says that the window is the whole
+    /// image (made by [`FacetLabels::whole`]): the slot is then the pixel, and the whole-image
+    /// growth is compiled without the window's arithmetic.
+    pub(crate) fn slot_of<const WHOLE: bool>(&self, i: usize) -> usize {
+        if WHOLE {
+            i
+        } else {
+            (i / self.width - self.r0) * self.cols + (i % self.width - self.c0)
         }
     }
 
@@ -98,10 +115,18 @@ impl FacetLabels {
     /// The slot of pixel `i` (inside the window) and its 4-neighbours inside the image as
     /// `(pixel, slot)`, in the order of [`OrganisedCloud::neighbours4`]. For a pixel of the
     /// window's mask the neighbours are inside the window too.
-    pub(crate) fn around_pixel(&self, i: usize) -> (usize, [Option<(usize, usize)>; 4]) {
-        let (w, cols) = (self.width, self.cols);
+    /// `WHOLE` as for [`FacetLabels::slot_of`].
+    pub(crate) fn around_pixel<const WHOLE: bool>(
+        &self,
+        i: usize,
+    ) -> (usize, [Option<(usize, usize)>; 4]) {
+        let w = self.width;
         let (r, c) = (i / w, i % w);
-        let s = (r - self.r0) * cols + (c - self.c0);
+        let (s, cols) = if WHOLE {
+            (i, w)
+        } else {
+            ((r - self.r0) * self.cols + (c - self.c0), self.cols)
+        };
         let left = (c > 0).then(|| (i - 1, s - 1));
         let right = (c + 1 < w).then_some((i + 1, s + 1));
         let up = (r > 0).then(|| (i - w, s - cols));
@@ -131,6 +156,9 @@ impl FacetLabels {
         let n = self.width * self.height;
         if self.rows == self.height && self.cols == self.width {
             let mut slots = self.slots;
+            if !self.masked {
+                return slots;
+            }
             for l in &mut slots {
                 if *l == OUTSIDE {
                     *l = NONE;
