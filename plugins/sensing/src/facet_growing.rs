@@ -66,8 +66,8 @@ pub fn grow_facets(
     let mut labels = FacetLabels::whole(cloud, mask);
     let facets = match mask {
         // Seeds are tried in pixel order either way; with a mask only its pixels can seed.
-        Some(m) => grow::<true>(cloud, &mut labels, (0..m.len()).filter(|&i| m[i]), params),
-        None => grow::<true>(cloud, &mut labels, 0..cloud.len(), params),
+        Some(m) => grow(cloud, &mut labels, (0..m.len()).filter(|&i| m[i]), params),
+        None => grow(cloud, &mut labels, 0..cloud.len(), params),
     };
     (facets, labels.into_image())
 }
@@ -85,7 +85,7 @@ pub fn grow_facets_in(
     (facets, labels.into_image())
 }
 
-/// [`grow_facets_in`] with the labels kept over the segment's bounding box (grown by a pixel)
+/// [`grow_facets_in`] with the labels kept over the segment's rows (and the rows next to them)
 /// only: filling a whole-image label image and mask per segment cost more than the growth.
 pub(crate) fn grow_segment_facets(
     cloud: &OrganisedCloud,
@@ -95,13 +95,12 @@ pub(crate) fn grow_segment_facets(
     let mut labels = FacetLabels::around(cloud, pixels);
     let mut seeds = pixels.to_vec();
     seeds.sort_unstable();
-    let facets = grow::<false>(cloud, &mut labels, seeds, params);
+    let facets = grow(cloud, &mut labels, seeds, params);
     (facets, labels)
 }
 
-/// Grows the facets from `seeds` over the pixels free in `labels` (which it fills); `WHOLE`
-/// when `labels` covers the whole image.
-fn grow<const WHOLE: bool>(
+/// Grows the facets from `seeds` over the pixels free in `labels` (which it fills).
+fn grow(
     cloud: &OrganisedCloud,
     labels: &mut FacetLabels,
     seeds: impl IntoIterator<Item = usize>,
@@ -116,11 +115,11 @@ fn grow<const WHOLE: bool>(
     let camera = cloud.camera_position();
     for seed in seeds {
         // A free slot is inside the mask; `has_normal` completes the pixel's usability.
-        let seed_slot = labels.slot_of::<WHOLE>(seed);
+        let seed_slot = labels.slot_of(seed);
         if labels.get(seed_slot) != NONE || !cloud.has_normal(seed) {
             continue;
         }
-        let (_, around) = labels.around_pixel::<WHOLE>(seed);
+        let (_, around) = labels.around_pixel(seed);
         let ns = cloud.normals[seed];
         // A neighbour that is already in a facet is still usable here: only the mask and the
         // normal count.
@@ -143,7 +142,7 @@ fn grow<const WHOLE: bool>(
             normal_sum += cloud.normals[i];
             let mean = normal_sum.normalize();
             let (pi, ni) = (cloud.points[i], cloud.normals[i]);
-            let (_, around) = labels.around_pixel::<WHOLE>(i);
+            let (_, around) = labels.around_pixel(i);
             for (j, sj) in around.into_iter().flatten() {
                 if labels.get(sj) != NONE || !cloud.has_normal(j) {
                     continue;
@@ -169,12 +168,12 @@ fn grow<const WHOLE: bool>(
             }),
             None => {
                 for &i in &members {
-                    labels.set(labels.slot_of::<WHOLE>(i), NONE);
+                    labels.set(labels.slot_of(i), NONE);
                 }
             }
         }
     }
-    extend_to_planes::<WHOLE>(cloud, params, &mut facets, labels);
+    extend_to_planes(cloud, params, &mut facets, labels);
     facets
 }
 
@@ -183,7 +182,7 @@ fn grow<const WHOLE: bool>(
 /// All facets are extended at once, breadth first, over unlabelled pixels within the plane
 /// distance (so two facets meeting at a shallow edge each take their side of the seam), then
 /// refitted.
-fn extend_to_planes<const WHOLE: bool>(
+fn extend_to_planes(
     cloud: &OrganisedCloud,
     params: &FacetGrowing,
     facets: &mut [Facet],
@@ -198,7 +197,7 @@ fn extend_to_planes<const WHOLE: bool>(
         .flat_map(|f| f.pixels.iter().copied())
         .collect();
     while let Some(i) = queue.pop_front() {
-        let (slot, around) = labels.around_pixel::<WHOLE>(i);
+        let (slot, around) = labels.around_pixel(i);
         let label = labels.get(slot);
         let facet = &mut facets[label as usize];
         for (j, sj) in around.into_iter().flatten() {

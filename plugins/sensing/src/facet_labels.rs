@@ -1,10 +1,11 @@
-//! The label image of facet growing, kept over a window of the image: the whole image, or one
-//! segment's bounding box grown by a pixel on every side.
+//! The label image of facet growing, kept over a band of the image's rows: all of them, or
+//! one segment's rows and the row above and below.
 //!
 //! Growing the facets of one segment touches only the segment's pixels and their 4-neighbours,
-//! all inside the grown box; a whole-image label image and mask per segment cost more to fill
-//! than the growth itself. The window holds both: a slot is a facet's index, [`NONE`] (free),
-//! or [`OUTSIDE`] (in the window but outside the mask, which growth treats as taken).
+//! all inside that band; a whole-image label image and mask per segment cost more to fill than
+//! the growth itself. The band holds both: a slot is a facet's index, [`NONE`] (free), or
+//! [`OUTSIDE`] (in the band but outside the mask, which growth treats as taken). Whole rows keep
+//! a pixel's slot at a fixed offset from its index, so no lookup divides.
 
 use crate::OrganisedCloud;
 
@@ -13,16 +14,13 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// A pixel outside the mask: never a seed, never joined.
 pub(crate) const OUTSIDE: u32 = u32::MAX - 1;
 
-/// Facet labels over a window of rows `r0..r0 + rows` and columns `c0..c0 + cols` of an image
-/// `width` pixels wide.
+/// Facet labels over the pixels `first..first + slots.len()` (whole rows) of an image `width`
+/// pixels wide and `height` high.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct FacetLabels {
     width: usize,
     height: usize,
-    r0: usize,
-    c0: usize,
-    rows: usize,
-    cols: usize,
+    first: usize,
     /// Whether any slot may be [`OUTSIDE`].
     masked: bool,
     slots: Vec<u32>,
@@ -31,7 +29,6 @@ pub(crate) struct FacetLabels {
 impl FacetLabels {
     /// The whole image of `cloud`; pixels outside `mask` (when given) are [`OUTSIDE`].
     pub(crate) fn whole(cloud: &OrganisedCloud, mask: Option<&[bool]>) -> Self {
-        let masked = mask.is_some();
         let slots = match mask {
             Some(m) => m
                 .iter()
@@ -42,95 +39,56 @@ impl FacetLabels {
         FacetLabels {
             width: cloud.width,
             height: cloud.height,
-            r0: 0,
-            c0: 0,
-            rows: cloud.height,
-            cols: cloud.width,
-            masked,
+            first: 0,
+            masked: mask.is_some(),
             slots,
         }
     }
 
-    /// The bounding box of `pixels` grown by one pixel (within the image); the pixels are
-    /// [`NONE`], the rest of the box [`OUTSIDE`]. Every 4-neighbour of a pixel lies inside it.
+    /// The rows of `pixels` and the rows next to them (within the image); the pixels are
+    /// [`NONE`], the rest of the band [`OUTSIDE`]. Every 4-neighbour of a pixel lies inside it.
     pub(crate) fn around(cloud: &OrganisedCloud, pixels: &[usize]) -> Self {
         let w = cloud.width.max(1);
-        let (mut r_lo, mut r_hi, mut c_lo, mut c_hi) = (usize::MAX, 0, usize::MAX, 0);
+        let (mut lo, mut hi) = (usize::MAX, 0);
         for &i in pixels {
-            let (r, c) = (i / w, i % w);
-            r_lo = r_lo.min(r);
-            r_hi = r_hi.max(r);
-            c_lo = c_lo.min(c);
-            c_hi = c_hi.max(c);
+            lo = lo.min(i);
+            hi = hi.max(i);
         }
-        if pixels.is_empty() {
-            return FacetLabels {
-                width: cloud.width,
-                height: cloud.height,
-                r0: 0,
-                c0: 0,
-                rows: 0,
-                cols: 0,
-                masked: true,
-                slots: Vec::new(),
-            };
-        }
-        let (r0, c0) = (r_lo.saturating_sub(1), c_lo.saturating_sub(1));
-        let rows = (r_hi + 2).min(cloud.height) - r0;
-        let cols = (c_hi + 2).min(cloud.width) - c0;
-        let mut slots = vec![OUTSIDE; rows * cols];
+        let (first, end) = if pixels.is_empty() {
+            (0, 0)
+        } else {
+            let (r_lo, r_hi) = (lo / w, hi / w);
+            (r_lo.saturating_sub(1) * w, (r_hi + 2).min(cloud.height) * w)
+        };
+        let mut slots = vec![OUTSIDE; end - first];
         for &i in pixels {
-            slots[(i / w - r0) * cols + (i % w - c0)] = NONE;
+            slots[i - first] = NONE;
         }
         FacetLabels {
             width: cloud.width,
             height: cloud.height,
-            r0,
-            c0,
-            rows,
-            cols,
+            first,
             masked: true,
             slots,
         }
     }
 
-    /// The slot of pixel `i`, inside the window. `WHOLE` says that the window is the whole
-    /// image (made by [`FacetLabels::whole`]): the slot is then the pixel, and the whole-image
-    /// growth is compiled without the window's arithmetic.
-    pub(crate) fn slot_of<const WHOLE: bool>(&self, i: usize) -> usize {
-        if WHOLE {
-            i
-        } else {
-            (i / self.width - self.r0) * self.cols + (i % self.width - self.c0)
-        }
+    /// The slot of pixel `i`, inside the band.
+    pub(crate) fn slot_of(&self, i: usize) -> usize {
+        i - self.first
     }
 
-    /// The slot of pixel `i` of the image, `None` outside the window.
-    fn slot(&self, i: usize) -> Option<usize> {
-        let (r, c) = (i / self.width, i % self.width);
-        (r >= self.r0 && r < self.r0 + self.rows && c >= self.c0 && c < self.c0 + self.cols)
-            .then(|| (r - self.r0) * self.cols + (c - self.c0))
-    }
-
-    /// The slot of pixel `i` (inside the window) and its 4-neighbours inside the image as
+    /// The slot of pixel `i` (inside the band) and its 4-neighbours inside the image as
     /// `(pixel, slot)`, in the order of [`OrganisedCloud::neighbours4`]. For a pixel of the
-    /// window's mask the neighbours are inside the window too.
-    /// `WHOLE` as for [`FacetLabels::slot_of`].
-    pub(crate) fn around_pixel<const WHOLE: bool>(
-        &self,
-        i: usize,
-    ) -> (usize, [Option<(usize, usize)>; 4]) {
+    /// band's mask the neighbours are inside the band too.
+    pub(crate) fn around_pixel(&self, i: usize) -> (usize, [Option<(usize, usize)>; 4]) {
         let w = self.width;
         let (r, c) = (i / w, i % w);
-        let (s, cols) = if WHOLE {
-            (i, w)
-        } else {
-            ((r - self.r0) * self.cols + (c - self.c0), self.cols)
-        };
+        let s = i - self.first;
         let left = (c > 0).then(|| (i - 1, s - 1));
         let right = (c + 1 < w).then_some((i + 1, s + 1));
-        let up = (r > 0).then(|| (i - w, s - cols));
-        let down = (r + 1 < self.height).then_some((i + w, s + cols));
+        let up = (r > 0).then(|| (i - w, s - w));
+        let down = (r + 1 < self.height).then_some((i + w, s + w));
         (s, [left, right, up, down])
     }
 
@@ -146,35 +104,29 @@ impl FacetLabels {
 
     /// The facet of pixel `i` of the image, `None` when it is in none.
     pub(crate) fn facet_of(&self, i: usize) -> Option<u32> {
-        self.slot(i)
-            .map(|s| self.slots[s])
+        i.checked_sub(self.first)
+            .and_then(|s| self.slots.get(s))
+            .copied()
             .filter(|&l| l != NONE && l != OUTSIDE)
     }
 
     /// The whole-image label image: the facet's index, `u32::MAX` for pixels in none.
     pub(crate) fn into_image(self) -> Vec<u32> {
         let n = self.width * self.height;
-        if self.rows == self.height && self.cols == self.width {
+        let unmask = |l: u32| if l == OUTSIDE { NONE } else { l };
+        if self.first == 0 && self.slots.len() == n {
             let mut slots = self.slots;
-            if !self.masked {
-                return slots;
-            }
-            for l in &mut slots {
-                if *l == OUTSIDE {
-                    *l = NONE;
+            if self.masked {
+                for l in &mut slots {
+                    *l = unmask(*l);
                 }
             }
             return slots;
         }
         let mut image = vec![NONE; n];
-        if self.cols == 0 {
-            return image;
-        }
-        for (k, row) in self.slots.chunks_exact(self.cols).enumerate() {
-            let start = (self.r0 + k) * self.width + self.c0;
-            for (out, &l) in image[start..start + self.cols].iter_mut().zip(row) {
-                *out = if l == OUTSIDE { NONE } else { l };
-            }
+        let band = &mut image[self.first..self.first + self.slots.len()];
+        for (out, &l) in band.iter_mut().zip(&self.slots) {
+            *out = unmask(l);
         }
         image
     }
@@ -189,7 +141,7 @@ mod tests {
         grow_facets_in, prepare_cloud,
     };
 
-    /// The windowed growth of a segment gives the facets (pixels in growth order, planes to
+    /// The growth of a segment over its band of rows gives the facets (pixels in growth order, planes to
     /// the bit) and labels of the whole-image growth with the segment as the mask, on noisy
     /// piles: segments at the image's border and segments with holes included.
     #[test]
@@ -206,7 +158,7 @@ mod tests {
                 .into_iter()
                 .map(|s| s.pixels)
                 .collect();
-            // A band along the image's top and left borders, to check the window's clamping,
+            // A band along the image's top and left borders, to check the band's clamping,
             // and no pixel at all.
             segments.push(
                 (0..cloud.len())
