@@ -87,7 +87,7 @@ impl MotionPrimitive for ReleaseInPlace {
         let object_from_tool = if self.held.is_unset(ctx)? {
             Pose::identity()
         } else {
-            self.held.offset(ctx, &workcell)?
+            self.held.offset(ctx, workcell)?
         };
         if let Err(refusal) = check_release_in_place(
             &bin,
