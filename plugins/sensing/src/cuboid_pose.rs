@@ -14,7 +14,9 @@ use tightpack_workcell::nalgebra::{
 };
 use tightpack_workcell::{CuboidModel, FaceAxis, ObjectEstimate, PointCloud, Pose};
 
+use crate::Facet;
 use crate::facet_growing::grow_segment_facets;
+use crate::facet_labels::FacetLabels;
 use crate::{
     FaceRectangle, FacetGrowing, InstanceSegment, OrganisedCloud, PointToPlaneIcp,
     fit_face_rectangle,
@@ -103,7 +105,20 @@ impl CuboidPoseEstimator {
         segment: &InstanceSegment,
         model: &CuboidModel,
     ) -> Option<CuboidFit> {
-        let (facets, labels) = grow_segment_facets(cloud, &segment.pixels, &self.growing);
+        let grown = grow_segment_facets(cloud, &segment.pixels, &self.growing);
+        self.fit_on(cloud, segment, model, &grown)
+    }
+
+    /// [`CuboidPoseEstimator::fit`] on the segment's facets and labels grown already with
+    /// this estimator's `growing` (they do not depend on the model: sensing grows them once a
+    /// segment for every model and for the split).
+    pub(crate) fn fit_on(
+        &self,
+        cloud: &OrganisedCloud,
+        segment: &InstanceSegment,
+        model: &CuboidModel,
+        (facets, labels): &(Vec<Facet>, FacetLabels),
+    ) -> Option<CuboidFit> {
         // Facets on the same plane are one face cut in parts (by an occluder, or by the tool
         // over a held object): each facet with the facets coplanar with it is a candidate face.
         let coplanar_with = |f: &crate::Facet| -> Vec<bool> {
@@ -194,7 +209,20 @@ impl CuboidPoseEstimator {
         segment: &InstanceSegment,
         model: &CuboidModel,
     ) -> Option<ObjectEstimate> {
-        let fit = self.fit(cloud, segment, model)?;
+        let grown = grow_segment_facets(cloud, &segment.pixels, &self.growing);
+        self.estimate_on(cloud, segment, model, &grown)
+    }
+
+    /// [`CuboidPoseEstimator::estimate`] on facets grown already, as for
+    /// [`CuboidPoseEstimator::fit_on`].
+    pub(crate) fn estimate_on(
+        &self,
+        cloud: &OrganisedCloud,
+        segment: &InstanceSegment,
+        model: &CuboidModel,
+        grown: &(Vec<Facet>, FacetLabels),
+    ) -> Option<ObjectEstimate> {
+        let fit = self.fit_on(cloud, segment, model, grown)?;
         let points: Vec<Point3<f64>> = segment.pixels.iter().map(|&i| cloud.points[i]).collect();
         let normals = segment.pixels.iter().map(|&i| cloud.normals[i]).collect();
         let mean_z = points.iter().map(|p| p.z).sum::<f64>() / points.len().max(1) as f64;

@@ -11,6 +11,7 @@
 use tightpack_workcell::nalgebra::{Point2, Vector2};
 use tightpack_workcell::{CuboidModel, FaceAxis};
 
+use crate::Facet;
 use crate::face_rectangle::convex_hull;
 use crate::facet_growing::grow_segment_facets;
 use crate::{FacetGrowing, InstanceSegment, OrganisedCloud, PlaneFit};
@@ -64,8 +65,20 @@ impl MergedSegmentSplit {
         growing: &FacetGrowing,
         first_id: u32,
     ) -> Vec<InstanceSegment> {
-        // The plane of the segment's largest facet (a merged segment may also hold side faces).
         let (facets, _) = grow_segment_facets(cloud, &segment.pixels, growing);
+        self.split_on(cloud, segment, model, &facets, first_id)
+    }
+
+    /// [`MergedSegmentSplit::split`] with the segment's facets grown already.
+    pub(crate) fn split_on(
+        &self,
+        cloud: &OrganisedCloud,
+        segment: &InstanceSegment,
+        model: &CuboidModel,
+        facets: &[Facet],
+        first_id: u32,
+    ) -> Vec<InstanceSegment> {
+        // The plane of the segment's largest facet (a merged segment may also hold side faces).
         let Some(largest) = facets.iter().max_by_key(|f| f.pixels.len()) else {
             return vec![segment.clone()];
         };

@@ -4,9 +4,11 @@
 use tightpack_workcell::scene::Bin;
 use tightpack_workcell::{CuboidModel, ObjectEstimate, RgbdFrame};
 
+use crate::facet_growing::grow_segment_facets;
+use crate::facet_labels::FacetLabels;
 use crate::{
-    CloudPreparation, CuboidPoseEstimator, InstanceSegment, InstanceSegmenter, MergedSegmentSplit,
-    OrganisedCloud, SensingError, prepare_cloud,
+    CloudPreparation, CuboidPoseEstimator, Facet, InstanceSegment, InstanceSegmenter,
+    MergedSegmentSplit, OrganisedCloud, SensingError, prepare_cloud,
 };
 
 /// Settings of object sensing (steps 1-3).
@@ -141,12 +143,17 @@ impl ObjectSensing {
     ) -> Result<SensedObjects, SensingError> {
         let cloud = prepare_cloud(frame, bin, &self.preparation)?;
         let segments = segmenter.segment(&cloud, frame);
-        let best_estimate = |segment: &InstanceSegment| {
+        // A segment's facets do not depend on the model: grown once, for every model's fit and
+        // for the split.
+        let best_estimate = |segment: &InstanceSegment, grown: &(Vec<Facet>, FacetLabels)| {
             models
                 .iter()
-                .filter_map(|m| self.estimator.estimate(&cloud, segment, m))
+                .filter_map(|m| self.estimator.estimate_on(&cloud, segment, m, grown))
                 .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
                 .filter(|e| e.confidence >= self.min_confidence)
+        };
+        let grow = |segment: &InstanceSegment| {
+            grow_segment_facets(&cloud, &segment.pixels, &self.estimator.growing)
         };
         let mut kept = Vec::with_capacity(segments.len());
         let mut estimates = Vec::new();
@@ -156,7 +163,8 @@ impl ObjectSensing {
                 kept.push(segment);
                 continue;
             }
-            if let Some(estimate) = best_estimate(&segment) {
+            let grown = grow(&segment);
+            if let Some(estimate) = best_estimate(&segment, &grown) {
                 estimates.push((estimate, kept.len()));
                 kept.push(segment);
                 continue;
@@ -165,10 +173,7 @@ impl ObjectSensing {
             // models' face sizes and fit the parts.
             let parts = models
                 .iter()
-                .map(|m| {
-                    self.split
-                        .split(&cloud, &segment, m, &self.estimator.growing, next_id)
-                })
+                .map(|m| self.split.split_on(&cloud, &segment, m, &grown.0, next_id))
                 .find(|parts| parts.len() >= 2);
             let Some(parts) = parts else {
                 kept.push(segment);
@@ -177,7 +182,7 @@ impl ObjectSensing {
             next_id += parts.len() as u32;
             for part in parts {
                 if part.pixels.len() >= self.min_pixels
-                    && let Some(estimate) = best_estimate(&part)
+                    && let Some(estimate) = best_estimate(&part, &grow(&part))
                 {
                     estimates.push((estimate, kept.len()));
                 }
