@@ -4,9 +4,11 @@
 use tightpack_workcell::scene::Bin;
 use tightpack_workcell::{CuboidModel, ObjectEstimate, RgbdFrame};
 
+use crate::facet_growing::grow_segment_facets;
+use crate::facet_labels::FacetLabels;
 use crate::{
-    CloudPreparation, CuboidPoseEstimator, InstanceSegment, InstanceSegmenter, MergedSegmentSplit,
-    OrganisedCloud, SensingError, prepare_cloud,
+    CloudPreparation, CuboidPoseEstimator, Facet, InstanceSegment, InstanceSegmenter,
+    MergedSegmentSplit, OrganisedCloud, SensingError, prepare_cloud,
 };
 
 /// Settings of object sensing (steps 1-3).
@@ -58,10 +60,6 @@ pub fn add_up_face_points(
     let k = face.axis.index();
     let [a, b] = CuboidModel::in_plane_axes(face.axis);
     let sign = if face.positive { 1.0 } else { -1.0 };
-    let mut in_segment = vec![false; cloud.len()];
-    for &i in &segment.pixels {
-        in_segment[i] = true;
-    }
     let normals = estimate.cloud.normals.get_or_insert_with(Vec::new);
     let labels = estimate.cloud.labels.get_or_insert_with(Vec::new);
     // Only the pixels inside the projection of the box can show its up face.
@@ -90,9 +88,19 @@ pub fn add_up_face_points(
         clamp(v_lo - 2.0, cloud.height),
         clamp(v_hi + 3.0, cloud.height),
     );
-    let pixels = (r0..r1).flat_map(|r| (c0..c1).map(move |c| r * cloud.width + c));
-    for i in pixels {
-        if !cloud.valid[i] || in_segment[i] {
+    // The segment's pixels inside that window (a window-sized mask, not an image-sized one).
+    let cols = c1.saturating_sub(c0);
+    let mut in_segment = vec![false; r1.saturating_sub(r0) * cols];
+    for &i in &segment.pixels {
+        let (r, c) = (i / cloud.width, i % cloud.width);
+        if (r0..r1).contains(&r) && (c0..c1).contains(&c) {
+            in_segment[(r - r0) * cols + (c - c0)] = true;
+        }
+    }
+    let pixels = (r0..r1).flat_map(|r| (c0..c1).map(move |c| (r, c)));
+    for (r, c) in pixels {
+        let i = r * cloud.width + c;
+        if !cloud.valid[i] || in_segment[(r - r0) * cols + (c - c0)] {
             continue;
         }
         let q = pose.inverse_transform_point(&cloud.points[i]);
@@ -135,12 +143,17 @@ impl ObjectSensing {
     ) -> Result<SensedObjects, SensingError> {
         let cloud = prepare_cloud(frame, bin, &self.preparation)?;
         let segments = segmenter.segment(&cloud, frame);
-        let best_estimate = |segment: &InstanceSegment| {
+        // A segment's facets do not depend on the model: grown once, for every model's fit and
+        // for the split.
+        let best_estimate = |segment: &InstanceSegment, grown: &(Vec<Facet>, FacetLabels)| {
             models
                 .iter()
-                .filter_map(|m| self.estimator.estimate(&cloud, segment, m))
+                .filter_map(|m| self.estimator.estimate_on(&cloud, segment, m, grown))
                 .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
                 .filter(|e| e.confidence >= self.min_confidence)
+        };
+        let grow = |segment: &InstanceSegment| {
+            grow_segment_facets(&cloud, &segment.pixels, &self.estimator.growing)
         };
         let mut kept = Vec::with_capacity(segments.len());
         let mut estimates = Vec::new();
@@ -150,7 +163,8 @@ impl ObjectSensing {
                 kept.push(segment);
                 continue;
             }
-            if let Some(estimate) = best_estimate(&segment) {
+            let grown = grow(&segment);
+            if let Some(estimate) = best_estimate(&segment, &grown) {
                 estimates.push((estimate, kept.len()));
                 kept.push(segment);
                 continue;
@@ -159,10 +173,7 @@ impl ObjectSensing {
             // models' face sizes and fit the parts.
             let parts = models
                 .iter()
-                .map(|m| {
-                    self.split
-                        .split(&cloud, &segment, m, &self.estimator.growing, next_id)
-                })
+                .map(|m| self.split.split_on(&cloud, &segment, m, &grown.0, next_id))
                 .find(|parts| parts.len() >= 2);
             let Some(parts) = parts else {
                 kept.push(segment);
@@ -171,7 +182,7 @@ impl ObjectSensing {
             next_id += parts.len() as u32;
             for part in parts {
                 if part.pixels.len() >= self.min_pixels
-                    && let Some(estimate) = best_estimate(&part)
+                    && let Some(estimate) = best_estimate(&part, &grow(&part))
                 {
                     estimates.push((estimate, kept.len()));
                 }
