@@ -17,6 +17,16 @@ use crate::evaluation::{PaperStudies, StudyRow};
 /// The size of the whole figure, pixels.
 pub(super) const PAPER_FIGURE_SIZE: (u32, u32) = (1600, 1100);
 
+/// A quantity drawn over a study's parameter: its name and how a row gives it.
+type Quantity<'a> = (&'a str, &'a dyn Fn(&StudyRow) -> Option<f64>);
+
+/// The chart a panel draws on: both axes continuous.
+type PanelChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// A curve of one sweep: its legend, colour, dashed or not, and its points.
 struct Curve {
     label: String,
@@ -39,10 +49,7 @@ pub(super) fn paper_figure<DB: DrawingBackend>(
 
 /// The curves of `value` over the parameter, one per sweep, solid for the first quantity's
 /// sweeps and dashed for later sweeps (a touching grid, then one with gaps).
-fn sweep_curves(
-    sweeps: &[StudySweep],
-    quantities: &[(&str, &dyn Fn(&StudyRow) -> Option<f64>)],
-) -> Vec<Curve> {
+fn sweep_curves(sweeps: &[StudySweep], quantities: &[Quantity<'_>]) -> Vec<Curve> {
     let mut curves = Vec::new();
     for (k, sweep) in sweeps.iter().enumerate() {
         for (q, (name, value)) in quantities.iter().enumerate() {
@@ -64,16 +71,7 @@ fn panel<DB: DrawingBackend>(
     (x_name, x_range): (&str, Range<f64>),
     (y_name, y_range): (&str, Range<f64>),
     curves: &[Curve],
-    paper: impl FnOnce(
-        &mut ChartContext<
-            '_,
-            DB,
-            Cartesian2d<
-                plotters::coord::types::RangedCoordf64,
-                plotters::coord::types::RangedCoordf64,
-            >,
-        >,
-    ) -> Result<(), String>,
+    paper: impl FnOnce(&mut PanelChart<'_, DB>) -> Result<(), String>,
 ) -> Result<(), String> {
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 18))
@@ -128,11 +126,7 @@ fn panel<DB: DrawingBackend>(
 
 /// A vertical black dashed line at `x` over `y_range`, labelled in the legend.
 fn paper_mark<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut PanelChart<'_, DB>,
     x: f64,
     y_range: Range<f64>,
     label: &str,
