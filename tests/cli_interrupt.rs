@@ -41,7 +41,7 @@ trees:
     let result = dir.join("r.json");
     let trace = dir.join("trace.jsonl");
     let mut child = Command::new(env!("CARGO_BIN_EXE_tightpack"))
-        .args(["-v", "run"])
+        .args(["-vvv", "run"])
         .arg(&tree)
         .arg("--result-json")
         .arg(&result)
@@ -51,15 +51,20 @@ trees:
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until the run says the Ctrl-C handler is in place, then interrupt it as a
-    // terminal would.
+    // Wait until both sleeps run (the handler is in place before the first tick, and a node
+    // that never started has nothing to halt: a signal before the first tick would find no
+    // running node), then interrupt it as a terminal would.
     let stderr = child.stderr.take().unwrap();
     let mut lines = std::io::BufRead::lines(std::io::BufReader::new(stderr));
-    loop {
+    let (mut handler, mut running) = (false, false);
+    while !(handler && running) {
         match lines.next() {
-            Some(Ok(line)) if line.contains("Ctrl-C halts the tree") => break,
-            Some(Ok(_)) => {}
-            other => panic!("the run ended before it started ticking: {other:?}"),
+            Some(Ok(line)) => {
+                handler |= line.contains("Ctrl-C halts the tree");
+                running |=
+                    line.contains(r#"node="Main/Parallel[0]/Sleep[1]" from="idle" to="running""#);
+            }
+            other => panic!("the run ended before both sleeps ran: {other:?}"),
         }
     }
     let status = Command::new("kill")
