@@ -485,6 +485,65 @@ fn an_object_picked_for_toppling_leaves_the_cup_whatever_the_topple_does() {
     assert_eq!(counters, (1, 1, u32::from(tipped == Some(true))));
 }
 
+/// The last resort of `DropHeld`: the bar just picked hangs over the source bin, and
+/// `ReleaseInPlace` lets it go there. It falls back into the bin, the cup is empty, and no
+/// transfer is counted (the bar never left the source bin).
+#[test]
+fn release_in_place_lets_a_held_bar_fall_back_into_the_bin_under_it() {
+    let scene = scene();
+    let model = soap_bar();
+    let source = scene.bin("source").cloned().expect("source bin");
+    let bench = Bench::new(scene, 5);
+    let bar = bar_in_source_bin(&bench, &source, &model);
+    let truth = bench.pose(bar);
+    let yaml = pick_then(
+        r#"ReleaseInPlace: { object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }"#,
+    );
+    let (outcome, tree) =
+        run_after_pick(&bench, &yaml, &truth, estimate(0, &truth), &source, |_| {});
+    let reason = tree
+        .blackboard()
+        .get::<String>(ScopeId::ROOT, "reason")
+        .ok();
+    assert_eq!(outcome, Status::Success, "reason: {reason:?}");
+    assert_let_go_in(&bench, bar, &source);
+    let c = *bench.workcell.counters.lock().expect("counters");
+    assert_eq!((c.picks, c.transfers), (1, 0));
+}
+
+/// Above the height a drop may start from, `ReleaseInPlace` refuses with `too_high` and the
+/// exact sentence, and the bar stays on the cup (nothing is let go where it may bounce out).
+#[test]
+fn release_in_place_refuses_above_its_height_and_keeps_the_bar() {
+    let scene = scene();
+    let model = soap_bar();
+    let source = scene.bin("source").cloned().expect("source bin");
+    let bench = Bench::new(scene, 5);
+    let bar = bar_in_source_bin(&bench, &source, &model);
+    let truth = bench.pose(bar);
+    let yaml = pick_then(
+        r#"ReleaseInPlace: { object_from_tool: "{object_from_tool}", max_height: 0.01, reason: "{reason}", detail: "{detail}" }"#,
+    );
+    let (outcome, tree) =
+        run_after_pick(&bench, &yaml, &truth, estimate(0, &truth), &source, |_| {});
+    assert_eq!(outcome, Status::Failure);
+    let bb = tree.blackboard();
+    assert_eq!(
+        bb.get::<String>(ScopeId::ROOT, "reason").ok().as_deref(),
+        Some("too_high")
+    );
+    let detail = bb
+        .get::<String>(ScopeId::ROOT, "detail")
+        .expect("the detail is written");
+    assert!(
+        detail.starts_with("the held object's centre is ")
+            && detail.ends_with(" m above bin `source`'s floor, higher than 0.010 m"),
+        "{detail}"
+    );
+    bench.settle(0.5);
+    assert!(cup_holds(&bench), "the bar was let go");
+}
+
 const V5_TREE: &str = r#"
 main: Main
 trees:
