@@ -2,8 +2,9 @@
 //! `Transfer` and `AdaptivePush` place the ninth bar of a grid (Success, counters), a
 //! failing push leaves its failure kind on the blackboard for the tree to branch on, the
 //! trees' placement subtree returns a bar it could not place to the source bin, their
-//! wrong-face edge topples by the pose seen on the cup, and an object picked for a topple it
-//! does not need stays on the cup for the placement.
+//! wrong-face edge topples by the pose seen on the cup, an object picked for a topple it
+//! does not need stays on the cup for the placement, and a held bar is let go in place over
+//! the bin under it (or kept, above the height a drop may start from).
 
 mod primitives_support;
 
