@@ -10,5 +10,6 @@ mod scripting_enum;
 
 pub use nearest::nearest;
 pub use node_model::{ChildCount, NodeModel};
+pub(crate) use registry::Registration;
 pub use registry::{BuildFn, Registry};
 pub use scripting_enum::ScriptingEnum;

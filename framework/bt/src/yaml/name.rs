@@ -23,6 +23,44 @@ impl Name {
     }
 }
 
+/// The registry's answer for the last node type a loader looked up: a file's nodes come in
+/// runs of one type (a thousand `Script`s) and share their type's [`Name`], so one pointer
+/// comparison replaces the registry map's string comparisons. A name from another table (or
+/// of another type) is looked up, and remembered in turn.
+///
+/// The name is remembered by the address of its text, not by a clone (a clone's reference
+/// count costs more than the lookup it saves on a file of mixed types): a lookup lives within
+/// one load, whose node names all stay alive until it ends, so no other text can take that
+/// address meanwhile.
+pub(crate) struct LastLookup<'r, T> {
+    last: Option<(*const u8, Option<&'r T>)>,
+}
+
+impl<'r, T> LastLookup<'r, T> {
+    /// Nothing looked up yet.
+    pub(crate) fn new() -> Self {
+        LastLookup { last: None }
+    }
+
+    /// What `lookup` gives for `name`: remembered from the last call when it asked for this
+    /// very name.
+    pub(crate) fn get(
+        &mut self,
+        name: &Name,
+        lookup: impl FnOnce(&str) -> Option<&'r T>,
+    ) -> Option<&'r T> {
+        let at = name.0.as_ptr();
+        if let Some((last, found)) = self.last
+            && std::ptr::eq(last, at)
+        {
+            return found;
+        }
+        let found = lookup(name.as_str());
+        self.last = Some((at, found));
+        found
+    }
+}
+
 impl Deref for Name {
     type Target = str;
     fn deref(&self) -> &str {

@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use super::name::LastLookup;
 use super::tree_file::{Attribute, ChildrenKey, NodeAst};
 use super::{Diagnostic, Position, did_you_mean};
 use crate::registry::nearest;
@@ -36,20 +37,22 @@ pub(crate) fn script_position(
 }
 
 /// Checks one node and its children, marking invalid nodes; every mistake goes to `errors`.
-pub(crate) fn check_node(
+/// `last` remembers the registry's answer for the last type looked up.
+pub(crate) fn check_node<'r>(
     ast: &mut NodeAst,
     file: &FileContext<'_>,
-    registry: &Registry,
+    registry: &'r Registry,
     trees: &BTreeMap<String, ()>,
+    last: &mut LastLookup<'r, NodeModel>,
     errors: &mut Vec<Diagnostic>,
 ) {
     for child in &mut ast.children {
-        check_node(child, file, registry, trees, errors);
+        check_node(child, file, registry, trees, last, errors);
     }
     if ast.type_name.is_empty() {
         return; // already reported by the reader
     }
-    let Some(model) = registry.model(&ast.type_name) else {
+    let Some(model) = last.get(&ast.type_name, |name| registry.model(name)) else {
         errors.push(Diagnostic::new(
             file.display,
             ast.position,

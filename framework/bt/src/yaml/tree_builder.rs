@@ -40,6 +40,8 @@ pub(crate) struct TreeBuilder<'a> {
     pub stack: Vec<String>,
     /// Every parsed script of the built nodes, for the type check after the build.
     pub scripts: Vec<super::script_check::PlacedScript<'a>>,
+    /// The registry's answer for the last node type built.
+    pub last_registration: super::name::LastLookup<'a, crate::registry::Registration>,
 }
 
 /// A SubTree's literal remapping as BehaviorTree.CPP 4.10 stores it: text that is wholly an
@@ -181,7 +183,11 @@ impl<'a> TreeBuilder<'a> {
         if !ast.valid {
             return self.placeholder(id);
         }
-        let Some(registration) = self.registry.registration(&ast.type_name) else {
+        let registry = self.registry;
+        let Some(registration) = self
+            .last_registration
+            .get(&ast.type_name, |name| registry.registration(name))
+        else {
             return self.placeholder(id);
         };
         let kind = registration.model.kind;

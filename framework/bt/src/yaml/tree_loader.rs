@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::NodeAst;
+use super::name::LastLookup;
 use super::node_check::{FileContext, check_node};
 use super::subset_reader::read_common_subset;
 use super::tree_builder::{SourceFile, TreeBuilder, TreeDef};
@@ -175,13 +176,21 @@ impl TreeLoader {
     fn check_and_build(&self, set: &mut FileSet) -> Option<Tree> {
         let names: BTreeMap<String, ()> = set.trees.keys().map(|k| (k.clone(), ())).collect();
         let mut errors = Vec::new();
+        let mut last = LastLookup::new();
         for def in set.trees.values_mut() {
             let file = &set.files[def.file];
             let ctx = FileContext {
                 display: &file.display,
                 source: &file.source,
             };
-            check_node(&mut def.ast, &ctx, &self.registry, &names, &mut errors);
+            check_node(
+                &mut def.ast,
+                &ctx,
+                &self.registry,
+                &names,
+                &mut last,
+                &mut errors,
+            );
         }
         set.errors.append(&mut errors);
         if set.unparsed {
@@ -270,6 +279,7 @@ impl TreeLoader {
             paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
+            last_registration: LastLookup::new(),
         };
         let root = builder.build_tree(&main, ScopeId::ROOT, &main);
         builder.finish_paths();
@@ -351,6 +361,7 @@ impl TreeLoader {
             paths: Default::default(),
             stack: Vec::new(),
             scripts: Vec::new(),
+            last_registration: LastLookup::new(),
         };
         let names: Vec<String> = set.trees.keys().cloned().collect();
         for name in names {
