@@ -486,22 +486,51 @@ fn an_object_picked_for_toppling_leaves_the_cup_whatever_the_topple_does() {
     assert_eq!(counters, (1, 1, u32::from(tipped == Some(true))));
 }
 
-/// The last resort of `DropHeld`: the bar just picked hangs over the source bin, and
-/// `ReleaseInPlace` lets it go there. It falls back into the bin, the cup is empty, and no
-/// transfer is counted (the bar never left the source bin).
-#[test]
-fn release_in_place_lets_a_held_bar_fall_back_into_the_bin_under_it() {
+/// What a `ReleaseInPlace` after a pick left: the outcome, the tree, the bench, the bar and
+/// the source bin it was picked from.
+struct InPlaceOutcome {
+    outcome: Status,
+    tree: Tree,
+    bench: Bench,
+    bar: usize,
+    source: Bin,
+}
+
+/// Picks a bar lying flat in the source bin and runs `ReleaseInPlace` with `ports` added to
+/// its own (the held offset, `reason`, `detail`).
+fn release_in_place_after_pick(ports: &str) -> InPlaceOutcome {
     let scene = scene();
     let model = soap_bar();
     let source = scene.bin("source").cloned().expect("source bin");
     let bench = Bench::new(scene, 5);
     let bar = bar_in_source_bin(&bench, &source, &model);
     let truth = bench.pose(bar);
-    let yaml = pick_then(
-        r#"ReleaseInPlace: { object_from_tool: "{object_from_tool}", reason: "{reason}", detail: "{detail}" }"#,
-    );
+    let yaml = pick_then(&format!(
+        r#"ReleaseInPlace: {{ object_from_tool: "{{object_from_tool}}", {ports}reason: "{{reason}}", detail: "{{detail}}" }}"#
+    ));
     let (outcome, tree) =
         run_after_pick(&bench, &yaml, &truth, estimate(0, &truth), &source, |_| {});
+    InPlaceOutcome {
+        outcome,
+        tree,
+        bench,
+        bar,
+        source,
+    }
+}
+
+/// The last resort of `DropHeld`: the bar just picked hangs over the source bin, and
+/// `ReleaseInPlace` lets it go there. It falls back into the bin, the cup is empty, and no
+/// transfer is counted (the bar never left the source bin).
+#[test]
+fn release_in_place_lets_a_held_bar_fall_back_into_the_bin_under_it() {
+    let InPlaceOutcome {
+        outcome,
+        tree,
+        bench,
+        bar,
+        source,
+    } = release_in_place_after_pick("");
     let reason = tree
         .blackboard()
         .get::<String>(ScopeId::ROOT, "reason")
@@ -516,17 +545,12 @@ fn release_in_place_lets_a_held_bar_fall_back_into_the_bin_under_it() {
 /// exact sentence, and the bar stays on the cup (nothing is let go where it may bounce out).
 #[test]
 fn release_in_place_refuses_above_its_height_and_keeps_the_bar() {
-    let scene = scene();
-    let model = soap_bar();
-    let source = scene.bin("source").cloned().expect("source bin");
-    let bench = Bench::new(scene, 5);
-    let bar = bar_in_source_bin(&bench, &source, &model);
-    let truth = bench.pose(bar);
-    let yaml = pick_then(
-        r#"ReleaseInPlace: { object_from_tool: "{object_from_tool}", max_height: 0.01, reason: "{reason}", detail: "{detail}" }"#,
-    );
-    let (outcome, tree) =
-        run_after_pick(&bench, &yaml, &truth, estimate(0, &truth), &source, |_| {});
+    let InPlaceOutcome {
+        outcome,
+        tree,
+        bench,
+        ..
+    } = release_in_place_after_pick("max_height: 0.01, ");
     assert_eq!(outcome, Status::Failure);
     let bb = tree.blackboard();
     assert_eq!(
